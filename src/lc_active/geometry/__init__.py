@@ -1,0 +1,1 @@
+"""Pure geometry: frames, the pinhole camera, box conversions and rotated-box overlaps (no torch.nn)."""
