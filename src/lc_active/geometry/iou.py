@@ -15,9 +15,9 @@ the result has at most 4 + 4 = 8; buffers are fixed at 8 vertices.
 
 Precision: computed in float64 in coordinates relative to box ``b``'s centre (no cancellation from
 positions ~70 m away from the origin); results are returned in the inputs' floating dtype. A vertex within
-``EPS_M`` = 1e-9 m of a clipping line counts as inside, which makes shared edges and identical boxes
-exact (area error at most ``EPS_M`` x perimeter). The intersection is clamped to
-``[0, min(area_a, area_b)]`` so that identical boxes give exactly 1.
+``EPS_M`` = 1e-12 m of a clipping line counts as inside, which makes shared edges and identical boxes
+exact (area error at most ``EPS_M`` x perimeter). All areas come from the same shoelace sum and the
+intersection is clamped to ``[0, min(area_a, area_b)]``, so identical boxes give exactly 1.
 
 Conventions for degenerate input (documented behaviour, tested): boxes with zero length, width (or, for
 3D IoU, height) have zero area (volume) and an IoU of 0 with every box, themselves included; negative
@@ -42,7 +42,7 @@ __all__ = [
     "bev_and_3d_iou_aligned",
 ]
 
-EPS_M = 1e-9
+EPS_M = 1e-12
 """Tolerance (metres) of the inside test of polygon clipping."""
 
 CHUNK_PAIRS = 1 << 17
@@ -152,21 +152,22 @@ def _pair_overlaps(a: torch.Tensor, b: torch.Tensor, ia: torch.Tensor, ib: torch
         origin = bb[:, :2].clone()
         aa[:, :2] -= origin  # relative coordinates: positions far from the origin lose no precision
         bb[:, :2] -= origin
-        poly = box_corners_bev(aa)
-        n = torch.full((poly.shape[0],), 4, device=a.device, dtype=torch.long)
+        poly = corners_a = box_corners_bev(aa)
+        n = four = torch.full((poly.shape[0],), 4, device=a.device, dtype=torch.long)
         clip = box_corners_bev(bb)
         for e in range(4):
             poly, n = _clip_by_halfplane(poly, n, clip[:, e], clip[:, (e + 1) % 4])
         inter = _polygon_area(poly, n)
-
-        area_a, area_b = aa[:, 3] * aa[:, 4], bb[:, 3] * bb[:, 4]
+        # Areas by the same shoelace sum as the intersection: identical boxes then give exactly 1.
+        area_a, area_b = _polygon_area(corners_a, four), _polygon_area(clip, four)
         inter = torch.minimum(inter, torch.minimum(area_a, area_b))
         bev[sl] = _safe_ratio(inter, area_a + area_b - inter)
 
-        dz = torch.minimum(aa[:, 2] + aa[:, 5] / 2, bb[:, 2] + bb[:, 5] / 2) - torch.maximum(
-            aa[:, 2] - aa[:, 5] / 2, bb[:, 2] - bb[:, 5] / 2
-        )
-        vol_a, vol_b = area_a * aa[:, 5], area_b * bb[:, 5]
+        top_a, bottom_a = aa[:, 2] + aa[:, 5] / 2, aa[:, 2] - aa[:, 5] / 2
+        top_b, bottom_b = bb[:, 2] + bb[:, 5] / 2, bb[:, 2] - bb[:, 5] / 2
+        dz = torch.minimum(top_a, top_b) - torch.maximum(bottom_a, bottom_b)
+        # heights as top - bottom (not h) so that identical boxes give dz == height bit for bit
+        vol_a, vol_b = area_a * (top_a - bottom_a), area_b * (top_b - bottom_b)
         inter_v = torch.minimum(inter * dz.clamp(min=0.0), torch.minimum(vol_a, vol_b))
         iou3[sl] = _safe_ratio(inter_v, vol_a + vol_b - inter_v)
     return bev, iou3
