@@ -17,7 +17,7 @@ its thickness seen along a camera ray grows roughly as ``w(s) * s / baseline`` (
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import torch
 
@@ -88,6 +88,15 @@ class LightCurtainDevice:
             raise ValueError("sheet_thickness_m and divergence_deg must be non-negative")
         if self.laser_x == 0 and self.laser_z == 0:
             raise ValueError("the laser cannot sit at the camera centre: triangulation needs a baseline")
+
+    def scaled(self, factor: float) -> "LightCurtainDevice":
+        """The same device simulated at ``factor`` times the camera resolution.
+
+        One simulated column then stands for ``1 / factor`` real columns, so the time per column grows
+        by ``1 / factor`` and the sweep time and the galvo limits per unit angle stay the same.
+        """
+        camera = self.camera.scaled(factor)
+        return replace(self, camera=camera, column_time_s=self.column_time_s * self.camera.width / camera.width)
 
     # ------------------------------------------------------------------ constants
     @property
@@ -233,6 +242,16 @@ class LightCurtainDevice:
         on_ray = torch.isfinite(ranges)
         theta = self.laser_angle(profile)
         in_fov = on_ray & self.in_laser_fov(theta)
+        velocity_ok, acceleration_ok = self.angle_limits_ok(theta)
+        feasible = in_fov.all(-1) & velocity_ok.all(-1) & acceleration_ok.all(-1)
+        return Feasibility(feasible, on_ray, in_fov, velocity_ok, acceleration_ok)
+
+    def angle_limits_ok(self, theta: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Galvo limits on laser-angle sequences (..., T) in radians (NaN angles fail).
+
+        Returns:
+            velocity_ok (..., T-1) and acceleration_ok (..., T-2), bool.
+        """
         eps = 1e-9  # radians; absorbs float rounding of angles computed from the same points
         dtheta = theta.diff(dim=-1)
         velocity_ok = dtheta.abs() <= self.delta_theta_max + eps
@@ -240,5 +259,4 @@ class LightCurtainDevice:
             acceleration_ok = torch.ones_like(dtheta[..., 1:], dtype=torch.bool)
         else:
             acceleration_ok = dtheta.diff(dim=-1).abs() <= self.delta2_theta_max + eps
-        feasible = in_fov.all(-1) & velocity_ok.all(-1) & acceleration_ok.all(-1)
-        return Feasibility(feasible, on_ray, in_fov, velocity_ok, acceleration_ok)
+        return velocity_ok, acceleration_ok

@@ -1,0 +1,233 @@
+"""Light-curtain simulator: dense depth maps + curtain profiles -> curtain returns.
+
+Model (camera frame; x right, y down, z forward; metres). Column ``u`` of the image is imaged while the
+galvo aims the light sheet at that column's control point; every pixel ray of the column lies in one
+vertical plane, so the curtain's planar depth ``z_c`` is the same for all rows of a column. A pixel
+**hits** when the scene's depth along its ray lies inside the light sheet, i.e. between the depths where
+the ray enters and leaves the sheet (``LightCurtainDevice.sheet_depth_bounds``). Its intensity falls
+linearly from 1 at the sheet's centre (the control point) to 0 at the sheet's boundary on that side
+(the "linear fall-off" model; the original ``pylc`` instead ramped over the *full* thickness on both
+sides, which counts surfaces outside the sheet as hits).
+
+Returns are kept when ``intensity >= intensity_threshold`` (50/255 as in the paper), the returned
+point is at most ``max_height_m`` above the camera (camera y >= -max_height_m) and the curtain point
+lies within the curtain's vertical extent (|y| <= ``device.vertical_extent_m``).
+
+**Returned position.** A real device cannot see where inside the sheet the surface is: it reports the
+curtain point on the pixel's ray (``return_position="curtain"``, the default and the original's
+behaviour). The scene point (``"scene"``) is available for analysis.
+
+**Galvo execution.** With ``enforce_limits=True`` (default) the mirror follows the profile as well as
+it physically can: the laser angle is clamped to the laser FOV and, column by column, to the velocity
+limit (and the acceleration limit, if the device has one). Rays whose executed angle differs from the
+requested one are reported in ``CurtainReturns.deviated``. ``enforce_limits=False`` reproduces the
+original code's "realise anything" behaviour (only the laser FOV is enforced, as its renderer culled
+points outside the laser wedge).
+
+Depth maps: planar depth in metres. ``+inf``, values ``<= 0`` and the Virtual KITTI sky value
+(>= 655.35 m) mean "no surface" and never return; NaN raises an error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import torch
+
+from lc_active.geometry.camera import PinholeCamera
+from lc_active.sensors.device import LightCurtainDevice
+
+__all__ = ["CurtainReturns", "CurtainSimulator", "SKY_DEPTH_M", "validate_depth"]
+
+SKY_DEPTH_M = 655.35  # Virtual KITTI's far plane: 65535 cm
+
+
+def validate_depth(depth: torch.Tensor, camera: PinholeCamera) -> torch.Tensor:
+    """Check a depth batch (B, H, W) against the camera; return it with "no surface" pixels set to +inf."""
+    if depth.dim() != 3:
+        raise ValueError(f"depth maps must have shape (B, H, W), got {tuple(depth.shape)}")
+    camera.check_image(depth.shape[-2], depth.shape[-1])
+    nan = torch.isnan(depth)
+    if nan.any():
+        raise ValueError(
+            f"depth maps contain {int(nan.sum())} NaN pixels; encode pixels without a surface as +inf"
+        )
+    no_surface = (depth <= 0) | (depth >= SKY_DEPTH_M)
+    return torch.where(no_surface, torch.full_like(depth, float("inf")), depth)
+
+
+@dataclass
+class CurtainReturns:
+    """Output of ``CurtainSimulator`` for a batch of B curtains.
+
+    Attributes:
+        points: (P, 5) float, rows ``(batch_index, x, y, z, intensity)``; xyz in the camera frame (m),
+            intensity in [threshold, 1].
+        thickness: (P,) float, the sheet's thickness (m of range) along each return's pixel ray.
+        pixels: (P, 2) long, (row, column) of each return.
+        executed_profile: (B, T, 2) the curtain the galvo actually swept (NaN on dark rays).
+        deviated: (B, T) bool, rays whose executed laser angle differs from the requested one.
+        illuminated: (B, T) bool, rays on which the curtain exists (finite executed point).
+    """
+
+    points: torch.Tensor
+    thickness: torch.Tensor
+    pixels: torch.Tensor
+    executed_profile: torch.Tensor
+    deviated: torch.Tensor
+    illuminated: torch.Tensor
+
+    def for_sample(self, b: int) -> torch.Tensor:
+        """(P_b, 4) returns (x, y, z, intensity) of sample b."""
+        return self.points[self.points[:, 0] == b, 1:]
+
+
+class CurtainSimulator:
+    """Simulates curtain returns of a ``LightCurtainDevice`` on dense depth maps (see module docstring).
+
+    Args:
+        device: the light-curtain device (camera, laser, galvo limits, sheet).
+        intensity_threshold: minimum intensity of a kept return (paper: 50/255).
+        max_height_m: drop returns more than this above the camera (paper: 2 m).
+        return_position: ``"curtain"`` (what a device reports) or ``"scene"``.
+        enforce_limits: execute the galvo honestly (True) or realise any profile (False, the original).
+    """
+
+    def __init__(
+        self,
+        device: LightCurtainDevice,
+        intensity_threshold: float = 50 / 255,
+        max_height_m: float = 2.0,
+        return_position: str = "curtain",
+        enforce_limits: bool = True,
+    ) -> None:
+        if return_position not in ("curtain", "scene"):
+            raise ValueError(f"return_position must be 'curtain' or 'scene', got {return_position!r}")
+        if not 0 <= intensity_threshold <= 1:
+            raise ValueError(f"intensity_threshold must be in [0, 1], got {intensity_threshold}")
+        self.device = device
+        self.intensity_threshold = intensity_threshold
+        self.max_height_m = max_height_m
+        self.return_position = return_position
+        self.enforce_limits = enforce_limits
+
+    # ------------------------------------------------------------------ galvo
+    def execute(self, profile: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Laser angles the galvo realises for profiles (B, T, 2).
+
+        Returns:
+            (theta_executed (B, T) radians, NaN on rays the laser skips; deviated (B, T) bool).
+        """
+        dev = self.device
+        self.device.profile_ranges(profile)  # validates shape, rays and "behind the camera"
+        theta = dev.laser_angle(profile)
+        requested = torch.isfinite(theta)
+        half_fov = math.radians(dev.laser_fov_deg) / 2
+        if not self.enforce_limits:
+            in_fov = requested & dev.in_laser_fov(theta)
+            executed = torch.where(in_fov, theta, torch.full_like(theta, float("nan")))
+            return executed, requested & ~in_fov
+        target = theta.clamp(-half_fov, half_fov)
+        velocity_ok, acceleration_ok = dev.angle_limits_ok(target)
+        needs_clamp = ~(velocity_ok.all(-1) & acceleration_ok.all(-1))
+        executed = target.clone()
+        if needs_clamp.any():
+            executed[needs_clamp] = self._rate_limit(target[needs_clamp], requested[needs_clamp])
+        executed = torch.where(requested, executed, torch.full_like(executed, float("nan")))
+        deviated = requested & ((executed - theta).abs() > 1e-9)
+        return executed, deviated
+
+    def _rate_limit(self, target: torch.Tensor, requested: torch.Tensor) -> torch.Tensor:
+        """Sequential velocity/acceleration clamp (B, T); only run for infeasible profiles.
+
+        The mirror's state is carried column to column, so this is a loop over the T rays with
+        batched (B,) tensor ops. Dark rays (NaN target) hold the mirror still.
+        """
+        dev = self.device
+        vmax, amax = dev.delta_theta_max, dev.delta2_theta_max
+        first = torch.where(requested, target, torch.zeros_like(target))
+        # start where the first requested ray points, so a curtain never begins "late"
+        idx0 = requested.float().argmax(dim=1, keepdim=True)
+        angle = first.gather(1, idx0).squeeze(1)
+        velocity = torch.zeros_like(angle)
+        out = []
+        for t in range(target.shape[1]):
+            goal = torch.where(requested[:, t], target[:, t], angle)
+            v_lo, v_hi = torch.full_like(angle, -vmax), torch.full_like(angle, vmax)
+            if amax is not None and t > 0:
+                v_lo = torch.maximum(v_lo, velocity - amax)
+                v_hi = torch.minimum(v_hi, velocity + amax)
+            step = (goal - angle).clamp(min=v_lo, max=v_hi) if t > 0 else torch.zeros_like(angle)
+            angle = angle + step
+            velocity = step
+            out.append(angle)
+        return torch.stack(out, dim=1)
+
+    # ------------------------------------------------------------------ rendering
+    def __call__(self, depth: torch.Tensor, profile: torch.Tensor) -> CurtainReturns:
+        """Simulate B curtains.
+
+        Args:
+            depth: (B, H, W) planar depth maps in metres (see module docstring for invalid values).
+            profile: (B, T, 2) control points (x, z) in the camera frame, one per camera ray (T = W);
+                NaN rows mean "laser off on this ray".
+        Returns:
+            ``CurtainReturns``.
+        """
+        dev = self.device
+        if profile.shape[0] != depth.shape[0]:
+            raise ValueError(f"batch sizes differ: {depth.shape[0]} depth maps but {profile.shape[0]} profiles")
+        depth = validate_depth(depth, dev.camera)
+        profile = profile.to(depth.dtype)
+        theta, deviated = self.execute(profile)
+        ranges = dev.ray_range_at_laser_angle(theta)  # (B, T), NaN where dark
+        executed = dev.profile_from_ranges(ranges)  # (B, T, 2)
+        illuminated = torch.isfinite(ranges)
+
+        z_curtain = executed[..., 1]  # (B, T) planar depth of each column's curtain
+        z_near, z_far = dev.sheet_depth_bounds(executed)  # (B, T)
+        # intensity >= threshold  <=>  depth within a fraction (1 - threshold) of the half-sheet on each side
+        keep_frac = 1 - self.intensity_threshold
+        depth_lo = z_curtain - keep_frac * (z_curtain - z_near)
+        depth_hi = z_curtain + keep_frac * (z_far - z_curtain)
+        # vertical extent and height limit, as bounds on the pixel ray's slope y/z per column
+        row_slope = (torch.arange(depth.shape[1], device=depth.device, dtype=depth.dtype) + 0.5 - dev.camera.cy) / dev.camera.fy
+        top = -dev.vertical_extent_m / z_curtain
+        if self.return_position == "curtain":
+            top = torch.maximum(top, -self.max_height_m / z_curtain)
+        keep = (
+            (depth >= depth_lo.unsqueeze(1))
+            & (depth <= depth_hi.unsqueeze(1))
+            & (row_slope.view(1, -1, 1) >= top.unsqueeze(1))
+            & (row_slope.view(1, -1, 1) <= (dev.vertical_extent_m / z_curtain).unsqueeze(1))
+        )  # (B, H, W); NaN bounds on dark rays compare False
+        if self.return_position == "scene":
+            keep &= row_slope.view(1, -1, 1) * depth >= -self.max_height_m
+
+        height, width = depth.shape[1:]
+        flat = keep.view(-1).nonzero().squeeze(1)
+        b, rem = flat // (height * width), flat % (height * width)
+        v, u = rem // width, rem % width
+        bu = b * width + u
+        z_scene = depth.view(-1)[flat]
+        zc, zn, zf = z_curtain.reshape(-1)[bu], z_near.reshape(-1)[bu], z_far.reshape(-1)[bu]
+        half = torch.where(z_scene < zc, zc - zn, zf - zc)
+        z_ret = zc if self.return_position == "curtain" else z_scene
+        ray_x = (u.to(depth.dtype) + 0.5 - dev.camera.cx) / dev.camera.fx
+        ray_y = row_slope[v]
+        points = torch.empty((flat.numel(), 5), device=depth.device, dtype=depth.dtype)
+        points[:, 0] = b
+        points[:, 1] = ray_x * z_ret
+        points[:, 2] = ray_y * z_ret
+        points[:, 3] = z_ret
+        points[:, 4] = 1 - (z_scene - zc).abs() / half.clamp_min(1e-12)
+        thickness = (zf - zn) * torch.sqrt(ray_x**2 + ray_y**2 + 1)
+        return CurtainReturns(
+            points=points,
+            thickness=thickness,
+            pixels=torch.stack((v, u), dim=-1),
+            executed_profile=executed,
+            deviated=deviated,
+            illuminated=illuminated,
+        )
