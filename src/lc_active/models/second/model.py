@@ -1,0 +1,144 @@
+"""SECOND (Yan et al. 2018) as used by the light-curtain paper: a fixed sequence of small modules.
+
+    points (P, 5) ──Voxelizer──► voxels ──MeanVFE──► (V, 4) ──SpMiddleFHD──► BEV (B, C, NY, NX)
+      ──RPN──► (B, F, NY, NX) ──AnchorHead──► cls (B,R,NY,NX), box (B,R,NY,NX,7), dir (B,R,NY,NX,2)
+
+Frames: ego (x forward, y left, z up, metres, origin at the camera). BEV rows index ego y
+(increasing), columns ego x (increasing); anchor ``(r, j, i)`` is ``self.anchors[r, j, i]``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping, Sequence
+
+import torch
+from torch import nn
+
+from .anchors import make_anchors
+from .backbone import RPN, AnchorHead
+from .losses import second_loss
+from .middle import SpMiddleFHD
+from .postprocess import decode_predictions
+from .targets import assign_targets
+from .voxelize import MeanVFE, Voxelizer
+
+__all__ = ["SECOND"]
+
+
+class SECOND(nn.Module):
+    """SECOND detector for one class (car) with R anchor rotations per BEV cell.
+
+    Every argument is a plain value; defaults are the paper's (``original_system.md`` §6), so
+    ``SECOND()`` is the paper's model. Sizes follow the box convention ``(l, w, h)``: the paper's anchor
+    "(w 1.6, l 3.9, h 1.56)" is ``anchor_size_lwh=(3.9, 1.6, 1.56)``.
+
+    Choose ``point_cloud_range`` / ``voxel_size`` so that the grid's x and y sizes are divisible by 8
+    (the encoder's total stride); then a BEV cell is exactly 8 voxels wide and anchors sit at cell centres.
+
+    ``optim`` is not used by the module: it carries the optimiser/schedule hyper-parameters of the preset
+    (see :func:`.optim.build_optimizer`) so that one config file holds the whole paper configuration.
+    """
+
+    def __init__(
+        self,
+        point_cloud_range: Sequence[float] = (0.0, -40.0, -3.0, 70.4, 40.0, 1.0),
+        voxel_size: Sequence[float] = (0.05, 0.05, 0.1),
+        max_points_per_voxel: int = 5,
+        max_voxels_train: int = 17000,
+        max_voxels_eval: int = 40000,
+        shuffle_points: bool = True,
+        num_point_features: int = 4,
+        middle_channels: Sequence[int] = (16, 32, 64, 64),
+        rpn_filters: int = 128,
+        rpn_layers: int = 5,
+        rpn_upsample_filters: int = 128,
+        anchor_size_lwh: Sequence[float] = (3.9, 1.6, 1.56),
+        anchor_z_centre: float = -1.0,
+        anchor_rotations: Sequence[float] = (0.0, math.pi / 2),
+        matched_threshold: float = 0.6,
+        unmatched_threshold: float = 0.45,
+        focal_alpha: float = 0.25,
+        focal_gamma: float = 2.0,
+        cls_weight: float = 1.0,
+        smooth_l1_sigma: float = 3.0,
+        loc_weight: float = 2.0,
+        dir_weight: float = 0.2,
+        num_dir_bins: int = 2,
+        dir_offset: float = 0.0,
+        dir_limit_offset: float = 1.0,
+        score_threshold: float = 0.3,
+        nms_iou_threshold: float = 0.01,
+        nms_pre_max: int = 1000,
+        nms_post_max: int = 100,
+        post_center_range: Sequence[float] | None = (0.0, -40.0, -2.2, 70.4, 40.0, 0.8),
+        optim: Mapping[str, Any] | None = None,
+    ) -> None:
+        super().__init__()
+        self.point_cloud_range = [float(v) for v in point_cloud_range]
+        self.voxelizer = Voxelizer(point_cloud_range, voxel_size, max_points_per_voxel, max_voxels_train, max_voxels_eval, shuffle_points)
+        self.vfe = MeanVFE()
+        self.middle = SpMiddleFHD(self.voxelizer.grid_size, num_point_features, middle_channels)
+        self.rpn = RPN(self.middle.out_channels, rpn_filters, rpn_layers, rpn_upsample_filters)
+        self.num_anchors_per_loc = len(anchor_rotations)
+        self.head = AnchorHead(self.rpn.out_channels, self.num_anchors_per_loc, 7, num_dir_bins)
+        anchors = make_anchors(point_cloud_range, self.middle.bev_shape, anchor_size_lwh, anchor_z_centre, anchor_rotations)
+        self.register_buffer("anchors", anchors, persistent=False)  # (R, NY, NX, 7) ego
+        self.assign_cfg = dict(matched_threshold=matched_threshold, unmatched_threshold=unmatched_threshold,
+                               num_dir_bins=num_dir_bins, dir_offset=dir_offset)
+        self.loss_cfg = dict(focal_alpha=focal_alpha, focal_gamma=focal_gamma, cls_weight=cls_weight,
+                             smooth_l1_sigma=smooth_l1_sigma, loc_weight=loc_weight, dir_weight=dir_weight)
+        self.post_cfg = dict(score_threshold=score_threshold, nms_iou_threshold=nms_iou_threshold,
+                             nms_pre_max=nms_pre_max, nms_post_max=nms_post_max,
+                             post_center_range=None if post_center_range is None else [float(v) for v in post_center_range],
+                             dir_offset=dir_offset, dir_limit_offset=dir_limit_offset)
+        self.optim_hparams = dict(optim or {})
+
+    @property
+    def anchor_grid_shape(self) -> tuple[int, int, int]:
+        """(R, NY, NX)."""
+        return tuple(self.anchors.shape[:3])  # type: ignore[return-value]
+
+    def forward(self, points: torch.Tensor, batch_size: int) -> dict[str, torch.Tensor]:
+        """Run the detector.
+
+        Args:
+            points: (P, 5) float ``(batch_index, x, y, z, feature)`` ego metres, feature in [0, 1]; P may be 0.
+                Non-finite rows, out-of-range points and bad batch indices are dropped (see :mod:`.voxelize`).
+            batch_size: B >= 1.
+        Returns dict:
+            ``cls_logits`` (B, R, NY, NX), ``box_preds`` (B, R, NY, NX, 7) box-coder residuals w.r.t.
+            ``self.anchors``, ``dir_logits`` (B, R, NY, NX, 2), ``num_voxels`` (B,) int64.
+        """
+        if batch_size < 1:
+            raise ValueError("batch_size must be >= 1")
+        points = points.to(device=self.anchors.device, dtype=self.anchors.dtype)
+        vox = self.voxelizer(points, batch_size)
+        feats = self.vfe(vox)
+        bev = self.middle(feats, vox["voxel_coords"], batch_size)  # (B, C, NY, NX)
+        out = self.head(self.rpn(bev))
+        out["num_voxels"] = vox["voxels_per_sample"]
+        return out
+
+    def loss(self, outputs: Mapping[str, torch.Tensor], gt_boxes: Sequence[torch.Tensor]) -> dict[str, torch.Tensor]:
+        """Training loss. ``gt_boxes``: B tensors (M_b, 7) ego boxes (M_b may be 0).
+
+        Returns scalars ``loss`` (differentiable) and detached ``cls``, ``loc``, ``dir``, plus ``num_pos``.
+        """
+        bsz = outputs["cls_logits"].shape[0]
+        if len(gt_boxes) != bsz:
+            raise ValueError(f"got {len(gt_boxes)} GT lists for a batch of {bsz}")
+        t = assign_targets(self.anchors.reshape(-1, 7), gt_boxes, **self.assign_cfg)
+        out = second_loss(
+            outputs["cls_logits"].reshape(bsz, -1),
+            outputs["box_preds"].reshape(bsz, -1, 7),
+            outputs["dir_logits"].reshape(bsz, -1, outputs["dir_logits"].shape[-1]),
+            t["labels"], t["reg_targets"], t["dir_targets"], **self.loss_cfg,
+        )
+        out["num_pos"] = (t["labels"] == 1).sum().detach()
+        return out
+
+    @torch.no_grad()
+    def predict(self, outputs: Mapping[str, torch.Tensor]) -> list[dict[str, torch.Tensor]]:
+        """Detections per sample: B dicts with ``boxes`` (D, 7) ego and ``scores`` (D,), D >= 0."""
+        return decode_predictions(outputs["cls_logits"], outputs["box_preds"], outputs["dir_logits"], self.anchors, **self.post_cfg)

@@ -1,0 +1,107 @@
+"""Target assignment (SECOND's ``nearest_iou_similarity`` with matched 0.6 / unmatched 0.45)."""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import torch
+
+from .box_coder import encode_boxes
+
+__all__ = ["limit_period", "nearest_bev_aabb", "aligned_iou", "assign_targets", "direction_target"]
+
+
+def limit_period(val: torch.Tensor, offset: float = 0.5, period: float = math.pi) -> torch.Tensor:
+    """``val - floor(val / period + offset) * period``: maps into ``[-offset * period, (1 - offset) * period)``."""
+    return val - torch.floor(val / period + offset) * period
+
+
+def nearest_bev_aabb(boxes: torch.Tensor) -> torch.Tensor:
+    """Boxes (..., 7) -> axis-aligned BEV rectangles (..., 4) ``(x1, y1, x2, y2)`` after snapping yaw to 0 or 90°.
+
+    A box whose yaw is within 45° of the y-axis (``|limit_period(yaw, 0.5, pi)| > pi/4``) has its
+    length along y, else along x.
+    """
+    along_y = limit_period(boxes[..., 6], 0.5, math.pi).abs() > math.pi / 4
+    ex = torch.where(along_y, boxes[..., 4], boxes[..., 3]) / 2
+    ey = torch.where(along_y, boxes[..., 3], boxes[..., 4]) / 2
+    x, y = boxes[..., 0], boxes[..., 1]
+    return torch.stack((x - ex, y - ey, x + ex, y + ey), dim=-1)
+
+
+def aligned_iou(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """IoU of axis-aligned rectangles: a (..., N, 4), b (..., M, 4) -> (..., N, M)."""
+    a, b = a.unsqueeze(-2), b.unsqueeze(-3)
+    iw = (torch.minimum(a[..., 2], b[..., 2]) - torch.maximum(a[..., 0], b[..., 0])).clamp_min(0)
+    ih = (torch.minimum(a[..., 3], b[..., 3]) - torch.maximum(a[..., 1], b[..., 1])).clamp_min(0)
+    inter = iw * ih
+    area_a = (a[..., 2] - a[..., 0]) * (a[..., 3] - a[..., 1])
+    area_b = (b[..., 2] - b[..., 0]) * (b[..., 3] - b[..., 1])
+    return inter / (area_a + area_b - inter).clamp_min(1e-12)
+
+
+def direction_target(yaw: torch.Tensor, num_bins: int = 2, dir_offset: float = 0.0) -> torch.Tensor:
+    """Direction bin of a yaw (radians): ``floor(limit_period(yaw - offset, 0, 2pi) / (2pi / num_bins))``, int64."""
+    rot = limit_period(yaw - dir_offset, 0.0, 2 * math.pi)
+    return torch.floor(rot / (2 * math.pi / num_bins)).long().clamp(0, num_bins - 1)
+
+
+def assign_targets(
+    anchors: torch.Tensor,
+    gt_boxes: Sequence[torch.Tensor],
+    matched_threshold: float = 0.6,
+    unmatched_threshold: float = 0.45,
+    num_dir_bins: int = 2,
+    dir_offset: float = 0.0,
+) -> dict[str, torch.Tensor]:
+    """Assign every anchor to a GT box or to background.
+
+    Similarity is the axis-aligned BEV IoU of anchors and GT boxes, both snapped to 0/90°
+    (:func:`nearest_bev_aabb`). Per anchor: best IoU ``>= matched_threshold`` -> positive (label 1),
+    ``< unmatched_threshold`` -> negative (0), otherwise ignored (-1). Each GT's best anchor(s)
+    (all ties, if that IoU is > 0) are forced positive and take their own best GT (SECOND's rule).
+    No sampling. Vectorised over the batch by padding GT lists to the longest one (no Python loop).
+
+    Args:
+        anchors: (A, 7) ego anchors (e.g. the model's ``anchors.view(-1, 7)``).
+        gt_boxes: B tensors (M_b, 7) ego boxes; ``M_b = 0`` is allowed (all anchors negative).
+            Rows with a non-finite value or a non-positive size are ignored.
+    Returns dict of
+        ``labels`` (B, A) int64 in {-1, 0, 1}; ``reg_targets`` (B, A, 7) box-coder targets (zeros where not
+        positive); ``dir_targets`` (B, A) int64 direction bin of the matched GT yaw; ``matched_gt`` (B, A)
+        int64 index into that sample's GT list (-1 where not positive).
+    """
+    device, dtype = anchors.device, anchors.dtype
+    bsz, a = len(gt_boxes), anchors.shape[0]
+    m = max([int(g.shape[0]) for g in gt_boxes] + [1])
+    gt = torch.zeros((bsz, m, 7), device=device, dtype=dtype)
+    valid = torch.zeros((bsz, m), device=device, dtype=torch.bool)
+    for i, g in enumerate(gt_boxes):  # B small copies, not a hot loop
+        if g.shape[0]:
+            g = g.to(device=device, dtype=dtype).reshape(-1, 7)
+            gt[i, : g.shape[0]] = torch.nan_to_num(g)
+            valid[i, : g.shape[0]] = torch.isfinite(g).all(1) & (g[:, 3:6] > 0).all(1)
+    gt[~valid] = torch.tensor([0, 0, 0, 1, 1, 1, 0], device=device, dtype=dtype)  # harmless filler
+
+    iou = aligned_iou(nearest_bev_aabb(anchors).unsqueeze(0), nearest_bev_aabb(gt))  # (B, A, M)
+    iou = iou.masked_fill(~valid.unsqueeze(1), -1.0)
+    anchor_best, anchor_gt = iou.max(dim=2)  # (B, A)
+    gt_best = iou.max(dim=1).values  # (B, M)
+    forced = ((iou == gt_best.unsqueeze(1)) & (gt_best > 0).unsqueeze(1) & valid.unsqueeze(1)).any(dim=2)  # (B, A)
+
+    labels = torch.full((bsz, a), -1, dtype=torch.long, device=device)
+    labels[anchor_best < unmatched_threshold] = 0
+    pos = (anchor_best >= matched_threshold) | forced
+    labels[pos] = 1
+
+    matched = torch.gather(gt, 1, anchor_gt.unsqueeze(-1).expand(bsz, a, 7))  # (B, A, 7)
+    reg = encode_boxes(matched, anchors.unsqueeze(0).expand(bsz, a, 7))
+    reg = torch.where(pos.unsqueeze(-1), reg, torch.zeros_like(reg))
+    dirs = direction_target(matched[..., 6], num_dir_bins, dir_offset)
+    return {
+        "labels": labels,
+        "reg_targets": reg,
+        "dir_targets": torch.where(pos, dirs, torch.zeros_like(dirs)),
+        "matched_gt": torch.where(pos, anchor_gt, torch.full_like(anchor_gt, -1)),
+    }
