@@ -34,6 +34,7 @@ def test_wall_curtain_returns_every_visible_wall_pixel_in_extent():
     got[out.pixels[:, 0], out.pixels[:, 1]] = True
     assert torch.equal(got, expected)
     assert torch.allclose(out.points[:, 4], torch.ones_like(out.points[:, 4]))
+    assert torch.equal(out.illuminated[0], reachable) and torch.equal(out.deviated[0], ~reachable)
     assert torch.allclose(out.points[:, 3], torch.full_like(out.points[:, 3], 10.0))
     assert int(expected.sum()) > 0.7 * CAMERA.width * CAMERA.height * 0.7
 
@@ -89,7 +90,9 @@ def test_clamped_execution_never_exceeds_velocity_limit_and_reports_deviation():
     profile = DEVICE.profile_from_ranges(ranges)
     sim = CurtainSimulator(DEVICE)
     theta, deviated = sim.execute(profile)
-    assert (theta.diff(dim=1).abs() <= DEVICE.delta_theta_max + 1e-12).all()
+    lit = torch.isfinite(theta)
+    assert lit.float().mean() > 0.5
+    assert (theta.diff(dim=1)[lit[:, 1:] & lit[:, :-1]].abs() <= DEVICE.delta_theta_max + 1e-12).all()
     assert deviated.any()
     assert not DEVICE.check_profile(profile).feasible.any()
     # the original's behaviour realises the profile exactly (inside the laser FOV)
@@ -102,9 +105,10 @@ def test_acceleration_limit_is_executed_too():
     dev = LightCurtainDevice(CAMERA, max_angular_acceleration_deg_s2=5e7)
     ranges = torch.where(torch.arange(CAMERA.width) < CAMERA.width // 2, 10.0, 30.0).double().unsqueeze(0)
     theta, deviated = CurtainSimulator(dev).execute(dev.profile_from_ranges(ranges))
-    dtheta = theta.diff(dim=1)
+    lit = dev.in_laser_fov(dev.laser_angle(dev.profile_from_ranges(ranges)))[0]
+    dtheta = theta[0, lit].diff()  # the lit rays are one contiguous run here
     assert (dtheta.abs() <= dev.delta_theta_max + 1e-12).all()
-    assert (dtheta.diff(dim=1).abs() <= dev.delta2_theta_max + 1e-12).all()
+    assert (dtheta.diff().abs() <= dev.delta2_theta_max + 1e-12).all()
     assert deviated.any()
 
 

@@ -45,6 +45,25 @@ class PinholeCamera:
         f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
         return cls(width, height, f, f, width / 2, height / 2)
 
+    @classmethod
+    def make(
+        cls,
+        width: int,
+        height: int,
+        hfov_deg: float | None = None,
+        fx: float | None = None,
+        fy: float | None = None,
+        cx: float | None = None,
+        cy: float | None = None,
+    ) -> "PinholeCamera":
+        """Config entry point: give either ``hfov_deg`` or ``fx`` (``fy`` defaults to ``fx``, the principal
+        point to the image centre)."""
+        if (hfov_deg is None) == (fx is None):
+            raise ValueError("give exactly one of hfov_deg and fx for the camera")
+        if hfov_deg is not None:
+            fx = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
+        return cls(width, height, fx, fy if fy is not None else fx, cx if cx is not None else width / 2, cy if cy is not None else height / 2)
+
     def scaled(self, factor: float) -> "PinholeCamera":
         """The same camera at ``factor`` times the resolution (same field of view)."""
         w, h = max(1, round(self.width * factor)), max(1, round(self.height * factor))

@@ -18,7 +18,7 @@ curtain point on the pixel's ray (``return_position="curtain"``, the default and
 behaviour). The scene point (``"scene"``) is available for analysis.
 
 **Galvo execution.** With ``enforce_limits=True`` (default) the mirror follows the profile as well as
-it physically can: the laser angle is clamped to the laser FOV and, column by column, to the velocity
+it physically can: the laser angle is clamped, column by column, to the velocity
 limit (and the acceleration limit, if the device has one). Rays whose executed angle differs from the
 requested one are reported in ``CurtainReturns.deviated``. ``enforce_limits=False`` reproduces the
 original code's "realise anything" behaviour (only the laser FOV is enforced, as its renderer culled
@@ -120,22 +120,22 @@ class CurtainSimulator:
             (theta_executed (B, T) radians, NaN on rays the laser skips; deviated (B, T) bool).
         """
         dev = self.device
-        self.device.profile_ranges(profile)  # validates shape, rays and "behind the camera"
+        dev.profile_ranges(profile)  # validates shape, rays and "behind the camera"
         theta = dev.laser_angle(profile)
         requested = torch.isfinite(theta)
-        half_fov = math.radians(dev.laser_fov_deg) / 2
+        # a point outside the laser's FOV cannot be lit: that ray stays dark (and counts as deviated)
+        reachable = requested & dev.in_laser_fov(theta)
+        nan = torch.full_like(theta, float("nan"))
         if not self.enforce_limits:
-            in_fov = requested & dev.in_laser_fov(theta)
-            executed = torch.where(in_fov, theta, torch.full_like(theta, float("nan")))
-            return executed, requested & ~in_fov
-        target = theta.clamp(-half_fov, half_fov)
+            return torch.where(reachable, theta, nan), requested & ~reachable
+        target = torch.where(reachable, theta, nan)
         velocity_ok, acceleration_ok = dev.angle_limits_ok(target)
         needs_clamp = ~(velocity_ok.all(-1) & acceleration_ok.all(-1))
         executed = target.clone()
         if needs_clamp.any():
-            executed[needs_clamp] = self._rate_limit(target[needs_clamp], requested[needs_clamp])
-        executed = torch.where(requested, executed, torch.full_like(executed, float("nan")))
-        deviated = requested & ((executed - theta).abs() > 1e-9)
+            executed[needs_clamp] = self._rate_limit(target[needs_clamp], reachable[needs_clamp])
+        executed = torch.where(reachable, executed, nan)
+        deviated = requested & ~((executed - theta).abs() <= 1e-9)
         return executed, deviated
 
     def _rate_limit(self, target: torch.Tensor, requested: torch.Tensor) -> torch.Tensor:

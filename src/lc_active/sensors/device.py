@@ -23,7 +23,7 @@ import torch
 
 from lc_active.geometry.camera import PinholeCamera
 
-__all__ = ["LightCurtainDevice", "Feasibility"]
+__all__ = ["LightCurtainDevice", "Feasibility", "make_device"]
 
 
 def _cross(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
@@ -260,3 +260,9 @@ class LightCurtainDevice:
         else:
             acceleration_ok = dtheta.diff(dim=-1).abs() <= self.delta2_theta_max + eps
         return velocity_ok, acceleration_ok
+
+
+def make_device(camera: PinholeCamera, resolution_scale: float = 1.0, **params) -> LightCurtainDevice:
+    """Build a device (Hydra entry point): ``LightCurtainDevice(camera, **params).scaled(resolution_scale)``."""
+    device = LightCurtainDevice(camera, **params)
+    return device if resolution_scale == 1.0 else device.scaled(resolution_scale)
