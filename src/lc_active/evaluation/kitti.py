@@ -1,0 +1,522 @@
+"""KITTI-protocol object detection evaluation (2D box, BEV and 3D AP; AP11 and AP_R40; AOS), on CPU.
+
+This follows the reference evaluator that SECOND, OpenPCDet and the light-curtain paper's code use
+(``kitti_object_eval_python``: ``clean_data``, ``compute_statistic_jit``, ``get_thresholds``,
+``eval_class``) rule for rule, but vectorised with numpy and with exact rotated IoU
+(:mod:`lc_active.geometry.iou`) instead of a numba-CUDA kernel.
+
+Protocol, per class and difficulty (easy / moderate / hard):
+
+* A ground truth (GT) box counts if its class matches, its 2D box height is > 40 / 25 / 25 px, its
+  occlusion is <= 0 / 1 / 2 and its truncation <= 0.15 / 0.3 / 0.5. A matching-class GT failing these, and
+  every GT of the *neutral* class (``Van`` for ``Car``, ``Person_sitting`` for ``Pedestrian``), is
+  *ignored*: a detection matched to it is neither TP nor FP, and missing it is no FN. Other classes do not
+  take part.
+* A detection of the class counts if its 2D box height is >= 40 / 25 / 25 px. Lower detections, of any
+  class, are *ignored* detections: they can absorb a GT (which is then neither TP nor FN) but are never FPs
+  (the reference code's rule, kept for comparability).
+* ``DontCare`` GT regions remove unmatched detections that lie inside them (intersection over the
+  detection's 2D area > the IoU threshold) from the FPs, for the 2D box metric only.
+* Matching: GTs in label order; a first pass at score threshold 0 gives each GT the highest-scoring
+  overlapping free detection (IoU strictly above the threshold) and collects the scores of the true
+  positives; 41 score thresholds are picked from those scores at recalls 0, 1/40, ..., 1; then, at each
+  threshold, each GT gets the free overlapping counted detection with the largest IoU (else the first
+  ignored one), giving TP, FP and FN, precision = TP / (TP + FP) (0 where TP + FP = 0) and AOS similarity
+  sum (1 + cos(delta alpha)) / 2 over TPs divided by TP + FP.
+* Precision is interpolated (maximum over higher recalls) at the 41 sample points (0 beyond the last
+  threshold). **AP11** averages points 0, 4, ..., 40 (the old KITTI metric and the paper's tables);
+  **AP_R40** averages points 1, ..., 40. Values are in percent.
+* Two IoU settings ``(bbox, bev, 3d)``: Car (0.7, 0.7, 0.7) and (0.7, 0.5, 0.5); Pedestrian and Cyclist
+  (0.5, 0.5, 0.5) and (0.5, 0.25, 0.25). AOS is computed with the 2D-box matching.
+
+Annotation dicts (one per frame, every array with one row per object, numpy):
+
+=============  =========  ==================================================================
+key            shape      meaning
+=============  =========  ==================================================================
+name           (N,) str   class name (``Car``, ``Van``, ``DontCare``, ...)
+truncated      (N,)       truncation in [0, 1] (GT only; detections may omit it)
+occluded       (N,)       occlusion level 0, 1, 2, 3 (GT only; detections may omit it)
+alpha          (N,)       observation angle, radians; ``-10`` means unknown (then no AOS)
+bbox           (N, 4)     2D box ``x1, y1, x2, y2`` in pixels
+dimensions     (N, 3)     **h, w, l** in metres: the KITTI label-file order, the order of
+                          :func:`lc_active.geometry.frames.kitti_to_ego_boxes`. (SECOND and
+                          OpenPCDet keep ``l, h, w`` in memory: reorder with ``[:, [1, 2, 0]]``.)
+location       (N, 3)     bottom-face centre in the camera frame (x right, y down, z forward), m
+rotation_y     (N,)       yaw about camera y, radians
+score          (N,)       detection confidence (detections only); any order, need not be sorted
+=============  =========  ==================================================================
+
+``DontCare`` rows need only a valid ``bbox``; their 3D fields (KITTI writes -1 / -1000 / -10) are not
+read. Documented behaviour for edge cases: frames without GT or without detections are fine; a class
+with no counted GT at a difficulty gets AP 0 (as the reference code); zero-size boxes overlap nothing
+(IoU 0), so a zero-size detection is an FP unless it is an ignored detection; results do not depend on
+the order of the detections except between detections with exactly equal scores (first one wins, as
+in the reference). NaN or infinite values, negative sizes, missing keys and arrays of inconsistent
+length raise ``ValueError`` naming the frame and key.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import torch
+
+from lc_active.geometry.camera import PinholeCamera
+from lc_active.geometry.frames import ego_to_cam, ego_to_kitti_boxes, kitti_to_ego_boxes, wrap_angle
+from lc_active.geometry.iou import bev_and_3d_iou_aligned
+
+__all__ = [
+    "DIFFICULTIES",
+    "IOU_SETTINGS",
+    "evaluate",
+    "format_table",
+    "detections_to_kitti_anno",
+    "gt_to_kitti_anno",
+    "project_boxes_to_image",
+]
+
+DIFFICULTIES = ("easy", "moderate", "hard")
+_MIN_HEIGHT = (40.0, 25.0, 25.0)  # px
+_MAX_OCCLUSION = (0, 1, 2)
+_MAX_TRUNCATION = (0.15, 0.3, 0.5)
+_NEUTRAL = {"car": "van", "pedestrian": "person_sitting"}
+IOU_SETTINGS = {
+    "car": ((0.7, 0.7, 0.7), (0.7, 0.5, 0.5)),
+    "pedestrian": ((0.5, 0.5, 0.5), (0.5, 0.25, 0.25)),
+    "cyclist": ((0.5, 0.5, 0.5), (0.5, 0.25, 0.25)),
+}
+"""Reference (bbox, bev, 3d) IoU thresholds per class, two settings each."""
+_N_SAMPLE_PTS = 41
+_METRICS = ("bbox", "bev", "3d")
+_GT_KEYS = ("name", "truncated", "occluded", "alpha", "bbox", "dimensions", "location", "rotation_y")
+_DT_KEYS = ("name", "alpha", "bbox", "dimensions", "location", "rotation_y", "score")
+NEAR_PLANE_M = 0.01
+"""Boxes are clipped at camera depth z = 1 cm before projection (parts behind the camera are invisible)."""
+
+
+# --------------------------------------------------------------------------------------------------
+# input checks and flattening
+
+
+def _check_annos(annos, kind: str, keys: tuple[str, ...]) -> list[dict[str, np.ndarray]]:
+    if isinstance(annos, Mapping) or not isinstance(annos, Sequence):
+        raise ValueError(f"{kind}_annos must be a list of per-frame annotation dicts, got {type(annos).__name__}")
+    out = []
+    for f, anno in enumerate(annos):
+        if not isinstance(anno, Mapping):
+            raise ValueError(f"{kind}_annos[{f}] must be a dict, got {type(anno).__name__}")
+        missing = [k for k in keys if k not in anno]
+        if missing:
+            raise ValueError(f"{kind}_annos[{f}] lacks key(s) {missing}; a KITTI annotation dict needs {list(keys)}")
+        names = np.asarray(anno["name"]).reshape(-1).astype(str)
+        n = len(names)
+        a = {"name": names}
+        for k in keys[1:]:
+            want = (n, 4) if k == "bbox" else (n, 3) if k in ("dimensions", "location") else (n,)
+            arr = np.asarray(anno[k], dtype=np.float64)
+            if arr.size == 0 and n == 0:
+                arr = arr.reshape(want)
+            if arr.shape != want:
+                raise ValueError(
+                    f"{kind}_annos[{f}]['{k}'] has shape {arr.shape} but {n} names need shape {want}; "
+                    "every array holds one row per object"
+                )
+            a[k] = arr
+        dontcare = np.char.lower(names) == "dontcare"
+        for k in keys[1:]:
+            rows = a[k] if k == "bbox" else a[k][~dontcare]  # DontCare rows carry only a 2D box
+            if not np.isfinite(rows).all():
+                raise ValueError(f"{kind}_annos[{f}]['{k}'] contains NaN or infinite values; fix or drop those objects")
+        if (a["dimensions"][~dontcare] < 0).any():
+            raise ValueError(f"{kind}_annos[{f}]['dimensions'] has negative sizes (only DontCare rows may)")
+        out.append(a)
+    return out
+
+
+def _concat(annos: list[dict[str, np.ndarray]], keys: tuple[str, ...]):
+    """All frames' objects in one dict of arrays, and the number of objects per frame (F,)."""
+    counts = np.array([len(a["name"]) for a in annos], dtype=np.int64)
+    empty = {k: np.zeros((0, 4) if k == "bbox" else (0, 3) if k in ("dimensions", "location") else 0) for k in keys}
+    empty["name"] = np.zeros(0, dtype=str)
+    return {k: np.concatenate([empty[k], *(a[k] for a in annos)]) for k in keys}, counts
+
+
+def _frame_pairs(n_a: np.ndarray, n_b: np.ndarray):
+    """All (i, j) index pairs of objects in the same frame, as global indices into the concatenations."""
+    per = n_a * n_b
+    off_a, off_b = np.cumsum(n_a) - n_a, np.cumsum(n_b) - n_b
+    frame = np.repeat(np.arange(len(per)), per)
+    k = np.arange(per.sum()) - np.repeat(np.cumsum(per) - per, per)
+    nb = n_b[frame]
+    return off_a[frame] + k // np.maximum(nb, 1), off_b[frame] + k % np.maximum(nb, 1)
+
+
+def _box_iou_2d(a: np.ndarray, b: np.ndarray, over_first: bool = False) -> np.ndarray:
+    """Aligned 2D box overlaps (P,) of boxes (P, 4): IoU, or intersection / area(a) if ``over_first``."""
+    iw = np.minimum(a[:, 2], b[:, 2]) - np.maximum(a[:, 0], b[:, 0])
+    ih = np.minimum(a[:, 3], b[:, 3]) - np.maximum(a[:, 1], b[:, 1])
+    inter = np.where((iw > 0) & (ih > 0), iw * ih, 0.0)
+    area_a = (a[:, 2] - a[:, 0]) * (a[:, 3] - a[:, 1])
+    union = area_a if over_first else area_a + (b[:, 2] - b[:, 0]) * (b[:, 3] - b[:, 1]) - inter
+    return np.divide(inter, union, out=np.zeros_like(inter), where=union > 0)
+
+
+def _ego_boxes(a: dict[str, np.ndarray]) -> torch.Tensor:
+    return kitti_to_ego_boxes(
+        torch.from_numpy(a["location"]), torch.from_numpy(a["dimensions"]), torch.from_numpy(a["rotation_y"])
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# the protocol
+
+
+def _greedy_match(order, cd, cg, grank, key, assigned, n_gt):
+    """Sequential KITTI matching over the GTs of every frame at once, for T score thresholds at once.
+
+    Args:
+        order: (C,) candidate permutation sorted by (gt rank within frame, gt, det).
+        cd, cg, grank: (C,) candidate (det, gt) pairs (global indices) and the GT's index within its frame.
+        key: (T, C) preference of each candidate (higher wins, first det wins ties); -inf = unavailable.
+        assigned: (T, num_dets) bool, detections already taken; updated in place.
+    Returns:
+        (T, n_gt) index of the detection matched to each GT, -1 where none.
+    """
+    T = key.shape[0]
+    chosen = np.full((T, n_gt), -1, dtype=np.int64)
+    cd, cg, grank, key = cd[order], cg[order], grank[order], key[:, order]
+    bounds = np.searchsorted(grank, np.arange(grank[-1] + 2 if len(grank) else 1))
+    # GTs of equal rank are in different frames, so their candidate detections are disjoint.
+    for lo, hi in zip(bounds[:-1], bounds[1:]):
+        if lo == hi:
+            continue
+        d, g = cd[lo:hi], cg[lo:hi]
+        k = np.where(assigned[:, d], -np.inf, key[:, lo:hi])
+        starts = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
+        best = np.maximum.reduceat(k, starts, axis=1)
+        group = np.repeat(np.arange(len(starts)), np.diff(np.r_[starts, len(g)]))
+        pos = np.where((k == best[:, group]) & (k > -np.inf), np.arange(len(g)), len(g))
+        first = np.minimum.reduceat(pos, starts, axis=1)
+        t_idx, s_idx = np.nonzero(first < len(g))
+        det = d[first[t_idx, s_idx]]
+        assigned[t_idx, det] = True
+        chosen[t_idx, g[starts[s_idx]]] = det
+    return chosen
+
+
+def _thresholds(tp_scores: np.ndarray, num_gt: int) -> np.ndarray:
+    """Score thresholds at recalls 0, 1/40, ..., 1 (the reference ``get_thresholds``, same float steps)."""
+    scores = np.sort(tp_scores)[::-1]
+    n = len(scores)
+    if n == 0:
+        return scores
+    i = np.arange(n)
+    l_recall = (i + 1) / num_gt
+    r_recall = np.where(i < n - 1, (i + 2) / num_gt, l_recall)
+    picked, current, start = [], 0.0, 0
+    while start < n:
+        ok = ~((r_recall[start:] - current) < (current - l_recall[start:])) | (i[start:] == n - 1)
+        j = start + int(np.argmax(ok))  # the last score always qualifies
+        picked.append(scores[j])
+        current += 1 / (_N_SAMPLE_PTS - 1.0)
+        start = j + 1
+    return np.asarray(picked)
+
+
+def _ap(curve: np.ndarray) -> tuple[float, float]:
+    """(AP11, AP_R40) in percent of a precision-like curve at up to 41 thresholds."""
+    p = np.zeros(_N_SAMPLE_PTS)
+    p[: len(curve)] = np.maximum.accumulate(curve[::-1])[::-1]  # interpolate: max over higher recalls
+    return float(p[0::4].sum() / 11 * 100), float(p[1:].sum() / 40 * 100)
+
+
+def _eval_metric(ov, pd, pg, gt, dt, gt_rank, dc_hit, thr, difficulty, cls, compute_aos):
+    """AP11, AP_R40 (and AOS versions) of one class, metric, IoU threshold and difficulty."""
+    names_gt, names_dt = np.char.lower(gt["name"]), np.char.lower(dt["name"])
+    h_gt = gt["bbox"][:, 3] - gt["bbox"][:, 1]
+    h_dt = np.abs(dt["bbox"][:, 3] - dt["bbox"][:, 1])
+    hard = (
+        (gt["occluded"] > _MAX_OCCLUSION[difficulty])
+        | (gt["truncated"] > _MAX_TRUNCATION[difficulty])
+        | (h_gt <= _MIN_HEIGHT[difficulty])
+    )
+    is_cls = names_gt == cls
+    ign_gt = np.where(is_cls & ~hard, 0, np.where(is_cls | (names_gt == _NEUTRAL.get(cls, "\0")), 1, -1))
+    ign_dt = np.where(h_dt < _MIN_HEIGHT[difficulty], 1, np.where(names_dt == cls, 0, -1))
+    n_valid = int((ign_gt == 0).sum())
+    score = dt["score"]
+
+    c = (ov > thr) & (ign_gt[pg] != -1) & (ign_dt[pd] != -1)
+    cd, cg, cov = pd[c], pg[c], ov[c]
+    order = np.lexsort((cd, cg, gt_rank[cg]))
+    n_dt, n_gt = len(score), len(ign_gt)
+
+    # pass 1: highest score wins; scores of true positives pick the thresholds
+    chosen = _greedy_match(order, cd, cg, gt_rank[cg], score[cd][None], np.zeros((1, n_dt), bool), n_gt)[0]
+    tp1 = (chosen >= 0) & (ign_gt == 0)
+    tp1[tp1] &= ign_dt[chosen[tp1]] == 0
+    thresholds = _thresholds(score[chosen[tp1]], n_valid)
+    T = len(thresholds)
+    if T == 0:
+        return (0.0, 0.0), ((0.0, 0.0) if compute_aos else None)
+
+    # pass 2, all thresholds at once: largest IoU among counted detections, else the first ignored one
+    above = score[None, :] >= thresholds[:, None]  # (T, n_dt)
+    pref = np.where(ign_dt[cd] == 0, 2.0 + cov, 1.0)
+    key = np.where(above[:, cd], pref[None], -np.inf)
+    assigned = np.zeros((T, n_dt), bool)
+    chosen = _greedy_match(order, cd, cg, gt_rank[cg], key, assigned, n_gt)
+    matched = (chosen >= 0) & (ign_gt == 0)[None]
+    det_ign = ign_dt[np.maximum(chosen, 0)]
+    tp_mask = matched & (det_ign == 0)
+    tp = tp_mask.sum(1)
+    counted = above & (ign_dt == 0)[None]
+    fp = (counted & ~assigned).sum(1)
+    if dc_hit is not None:
+        fp -= (counted & ~assigned & dc_hit[None]).sum(1)
+    precision = np.divide(tp, tp + fp, out=np.zeros(T), where=(tp + fp) > 0)
+    ap = _ap(precision)
+    if not compute_aos:
+        return ap, None
+    delta = gt["alpha"][None, :] - dt["alpha"][np.maximum(chosen, 0)]
+    similarity = np.where(tp_mask, (1.0 + np.cos(delta)) / 2.0, 0.0).sum(1)
+    return ap, _ap(np.divide(similarity, tp + fp, out=np.zeros(T), where=(tp + fp) > 0))
+
+
+def evaluate(
+    gt_annos: Sequence[Mapping],
+    dt_annos: Sequence[Mapping],
+    classes: Sequence[str] = ("Car",),
+) -> dict[str, float]:
+    """KITTI-protocol AP of detections against ground truth (see the module docstring for the rules).
+
+    Args:
+        gt_annos: one GT annotation dict per frame (keys ``name, truncated, occluded, alpha, bbox,
+            dimensions (h, w, l), location, rotation_y``; KITTI camera frame, metres, radians, pixels).
+        dt_annos: one detection annotation dict per frame, same frames in the same order (keys
+            ``name, alpha, bbox, dimensions, location, rotation_y, score``).
+        classes: class names to evaluate (case-insensitive): ``Car``, ``Pedestrian`` or ``Cyclist``.
+    Returns:
+        Flat dict of percentages keyed ``"{metric}/{difficulty}/iou{threshold}/{R11|R40}"``, metric in
+        ``bbox, bev, 3d, aos``, difficulty in ``easy, moderate, hard``, e.g. ``"3d/moderate/iou0.5/R11"``
+        (``aos`` at the 2D-box thresholds; only when no detection has alpha = -10). With more than one
+        class, every key is prefixed with ``"{Class}/"``.
+    """
+    if len(gt_annos) != len(dt_annos):
+        raise ValueError(
+            f"got {len(gt_annos)} GT frames but {len(dt_annos)} detection frames; pass one detection dict per "
+            "GT frame, in the same order (an empty dict of empty arrays for a frame without detections)"
+        )
+    gts, dts = _check_annos(gt_annos, "gt", _GT_KEYS), _check_annos(dt_annos, "dt", _DT_KEYS)
+    for cls in classes:
+        if cls.lower() not in IOU_SETTINGS:
+            raise ValueError(f"unknown class {cls!r}: the KITTI protocol defines {sorted(IOU_SETTINGS)}")
+    gt, n_gt = _concat(gts, _GT_KEYS)
+    dt, n_dt = _concat(dts, _DT_KEYS)
+    gt_rank = np.arange(len(gt["name"])) - np.repeat(np.cumsum(n_gt) - n_gt, n_gt)
+    compute_aos = len(dt["alpha"]) > 0 and not (dt["alpha"] == -10).any()
+
+    # overlaps of every (detection, GT) pair in the same frame
+    pd, pg = _frame_pairs(n_dt, n_gt)
+    dontcare = np.char.lower(gt["name"]) == "dontcare"
+    overlaps = {"bbox": _box_iou_2d(dt["bbox"][pd], gt["bbox"][pg])}
+    real = ~dontcare[pg]  # DontCare rows have no 3D box
+    bev, iou3 = np.zeros(len(pd)), np.zeros(len(pd))
+    if real.any():
+        b, t = bev_and_3d_iou_aligned(_ego_boxes(dt)[pd[real]], _ego_boxes(gt)[pg[real]])
+        bev[real], iou3[real] = b.numpy(), t.numpy()
+    overlaps["bev"], overlaps["3d"] = bev, iou3
+    dc_pair = dontcare[pg]
+    dc_ov = _box_iou_2d(dt["bbox"][pd[dc_pair]], gt["bbox"][pg[dc_pair]], over_first=True)
+
+    results: dict[str, float] = {}
+    for cls_name in classes:
+        cls = cls_name.lower()
+        prefix = f"{cls_name}/" if len(classes) > 1 else ""
+        for m, metric in enumerate(_METRICS):
+            for thr in sorted({setting[m] for setting in IOU_SETTINGS[cls]}, reverse=True):
+                dc_hit = None
+                if metric == "bbox":
+                    dc_hit = np.zeros(len(dt["score"]), bool)
+                    dc_hit[pd[dc_pair][dc_ov > thr]] = True
+                for d, diff in enumerate(DIFFICULTIES):
+                    (r11, r40), aos = _eval_metric(
+                        overlaps[metric], pd, pg, gt, dt, gt_rank, dc_hit, thr, d, cls,
+                        compute_aos and metric == "bbox",
+                    )
+                    results[f"{prefix}{metric}/{diff}/iou{thr:g}/R11"] = r11
+                    results[f"{prefix}{metric}/{diff}/iou{thr:g}/R40"] = r40
+                    if aos is not None:
+                        results[f"{prefix}aos/{diff}/iou{thr:g}/R11"] = aos[0]
+                        results[f"{prefix}aos/{diff}/iou{thr:g}/R40"] = aos[1]
+    return results
+
+
+def format_table(
+    results: Mapping[str, float] | Mapping[str, Mapping[str, float]],
+    metrics: Sequence[str] = ("3d", "bev"),
+    thresholds: Sequence[float] = (0.5, 0.7),
+    difficulty: str = "moderate",
+    ap: str = "R11",
+) -> str:
+    """Paper-style Markdown table: one row per result dict, one column per (metric, IoU threshold).
+
+    Args:
+        results: one :func:`evaluate` dict, or ``{row label: evaluate dict}`` (e.g. per curtain step).
+        metrics, thresholds: the columns, e.g. 3D and BEV AP at IoU 0.5 and 0.7 (the paper's tables).
+        difficulty: ``easy``, ``moderate`` (the paper's choice) or ``hard``.
+        ap: ``"R11"`` (the paper's tables) or ``"R40"``.
+    Returns:
+        The table as a string; values in percent with two decimals, ``-`` where a key is missing.
+    """
+    if difficulty not in DIFFICULTIES or ap not in ("R11", "R40"):
+        raise ValueError(f"difficulty must be one of {DIFFICULTIES} and ap 'R11' or 'R40', got {difficulty!r}, {ap!r}")
+    rows = {"": results} if all(isinstance(v, (int, float)) for v in results.values()) else results
+    names = {"3d": "3D", "bev": "BEV", "bbox": "2D", "aos": "AOS"}
+    cols = [(m, t) for m in metrics for t in thresholds]
+    head = ["", *[f"{names.get(m, m)} AP{ap} @{t:g}" for m, t in cols]]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for label, res in rows.items():
+        cells = [res.get(f"{m}/{difficulty}/iou{t:g}/{ap}") for m, t in cols]
+        lines.append("| " + " | ".join([str(label), *("-" if v is None else f"{v:.2f}" for v in cells)]) + " |")
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------------------
+# converters from the detector's ego boxes
+
+
+def project_boxes_to_image(boxes: torch.Tensor, camera: PinholeCamera) -> tuple[np.ndarray, np.ndarray]:
+    """2D image boxes of ego boxes: the extent of the projected box, clipped to the image.
+
+    The part of each box behind the near plane (camera depth ``NEAR_PLANE_M``) is cut off first: the
+    projected points are the box corners in front of it and the crossings of the 12 edges with it.
+
+    Args:
+        boxes: (N, 7) ego boxes ``(x, y, z, l, w, h, yaw)``, metres, radians.
+        camera: the pinhole camera (its frame is the ego frame's axis permutation, same origin).
+    Returns:
+        ``bbox`` (N, 4) float64 ``x1, y1, x2, y2`` in pixels, clipped to ``[0, width] x [0, height]``, and
+        ``visible`` (N,) bool: some part is in front of the camera and the box meets the image.
+        Invisible rows have ``bbox`` = 0.
+    """
+    b = boxes.detach().double().cpu()
+    sx = torch.tensor([1, 1, -1, -1, 1, 1, -1, -1], dtype=b.dtype) * 0.5
+    sy = torch.tensor([1, -1, -1, 1, 1, -1, -1, 1], dtype=b.dtype) * 0.5
+    sz = torch.tensor([-1, -1, -1, -1, 1, 1, 1, 1], dtype=b.dtype) * 0.5
+    lx, ly, lz = b[:, 3:4] * sx, b[:, 4:5] * sy, b[:, 5:6] * sz
+    c, s = torch.cos(b[:, 6:7]), torch.sin(b[:, 6:7])
+    corners = torch.stack((b[:, 0:1] + c * lx - s * ly, b[:, 1:2] + s * lx + c * ly, b[:, 2:3] + lz), -1)
+    cam = ego_to_cam(corners)  # (N, 8, 3)
+    edges = torch.tensor(
+        [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4], [0, 4], [1, 5], [2, 6], [3, 7]]
+    )
+    p, q = cam[:, edges[:, 0]], cam[:, edges[:, 1]]  # (N, 12, 3)
+    dz = q[..., 2] - p[..., 2]
+    t = (NEAR_PLANE_M - p[..., 2]) / torch.where(dz == 0, torch.ones_like(dz), dz)
+    crossing = ((p[..., 2] - NEAR_PLANE_M) * (q[..., 2] - NEAR_PLANE_M) < 0) & (dz != 0)
+    hits = p + t.clamp(0, 1)[..., None] * (q - p)
+    pts = torch.cat((cam, hits), 1)  # (N, 20, 3)
+    ok = torch.cat((cam[..., 2] >= NEAR_PLANE_M, crossing), 1)
+    uv = camera.project(torch.where(ok[..., None], pts, torch.ones_like(pts)))
+    inf = torch.tensor(math.inf, dtype=b.dtype)
+    lo = torch.where(ok[..., None], uv, inf).amin(1)
+    hi = torch.where(ok[..., None], uv, -inf).amax(1)
+    W, H = float(camera.width), float(camera.height)
+    visible = ok.any(1) & (hi[:, 0] > 0) & (lo[:, 0] < W) & (hi[:, 1] > 0) & (lo[:, 1] < H)
+    bbox = torch.stack((lo[:, 0].clamp(0, W), lo[:, 1].clamp(0, H), hi[:, 0].clamp(0, W), hi[:, 1].clamp(0, H)), 1)
+    bbox = torch.where(visible[:, None], bbox, torch.zeros_like(bbox))
+    return bbox.numpy(), visible.numpy()
+
+
+def _kitti_fields(boxes: torch.Tensor) -> dict[str, np.ndarray]:
+    location, dims, rotation_y = ego_to_kitti_boxes(boxes.detach().double().cpu())
+    # observation angle: rotation_y minus the azimuth of the box centre seen from the camera
+    alpha = wrap_angle(rotation_y - torch.atan2(location[:, 0], location[:, 2]))
+    return {"alpha": alpha.numpy(), "dimensions": dims.numpy(), "location": location.numpy(),
+            "rotation_y": rotation_y.numpy()}
+
+
+def _check_ego(boxes, what: str) -> None:
+    if not isinstance(boxes, torch.Tensor) or boxes.dim() != 2 or boxes.shape[1] != 7:
+        shape = tuple(boxes.shape) if isinstance(boxes, torch.Tensor) else type(boxes).__name__
+        raise ValueError(f"{what} must be a torch.Tensor (N, 7) of ego boxes (x, y, z, l, w, h, yaw), got {shape}")
+    if not bool(torch.isfinite(boxes).all()):
+        raise ValueError(f"{what} contains NaN or infinite values; drop or fix those boxes first")
+    if bool((boxes[:, 3:6] < 0).any()):
+        raise ValueError(f"{what} has negative sizes l, w or h")
+
+
+def detections_to_kitti_anno(
+    boxes: torch.Tensor, scores: torch.Tensor, camera: PinholeCamera, name: str = "Car"
+) -> dict[str, np.ndarray]:
+    """Detector output of one frame -> KITTI detection annotation dict (see the module docstring).
+
+    2D boxes are projected from the 3D boxes and clipped to the image (:func:`project_boxes_to_image`);
+    detections entirely behind the camera or outside the image are dropped (as the reference pipeline
+    does); alpha is computed from the position and heading; truncated = occluded = 0.
+
+    Args:
+        boxes: (D, 7) ego boxes ``(x, y, z, l, w, h, yaw)``, metres, radians, any device.
+        scores: (D,) confidences, any order.
+        camera: the camera whose image defines the 2D boxes.
+        name: class name of all detections.
+    Returns:
+        Dict of numpy arrays with the kept detections, in their input order.
+    """
+    _check_ego(boxes, "boxes")
+    if not isinstance(scores, torch.Tensor) or scores.shape != (boxes.shape[0],):
+        shape = tuple(scores.shape) if isinstance(scores, torch.Tensor) else type(scores).__name__
+        raise ValueError(f"scores must be a torch.Tensor ({boxes.shape[0]},), one per box, got {shape}")
+    if not bool(torch.isfinite(scores).all()):
+        raise ValueError("scores contain NaN or infinite values")
+    bbox, visible = project_boxes_to_image(boxes, camera)
+    keep = torch.from_numpy(visible)
+    kept = boxes.detach().cpu()[keep]
+    anno = {"name": np.full(len(kept), name), "truncated": np.zeros(len(kept)), "occluded": np.zeros(len(kept)),
+            "bbox": bbox[visible], **_kitti_fields(kept)}
+    anno["score"] = scores.detach().double().cpu()[keep].numpy()
+    return anno
+
+
+def gt_to_kitti_anno(
+    boxes: torch.Tensor,
+    names: Sequence[str],
+    bbox: np.ndarray | None = None,
+    truncated: np.ndarray | None = None,
+    occluded: np.ndarray | None = None,
+    camera: PinholeCamera | None = None,
+) -> dict[str, np.ndarray]:
+    """Ego-frame GT of one frame -> KITTI GT annotation dict (no object is dropped).
+
+    Args:
+        boxes: (G, 7) ego boxes ``(x, y, z, l, w, h, yaw)``, metres, radians.
+        names: (G,) class names.
+        bbox: (G, 4) 2D boxes ``x1, y1, x2, y2`` in pixels; if None they are projected with ``camera``
+            (invisible objects get a zero box, which every difficulty ignores).
+        truncated: (G,) in [0, 1]; occluded: (G,) in {0, 1, 2, 3}. Default 0 (fully visible).
+        camera: needed only when ``bbox`` is None.
+    Returns:
+        Dict of numpy arrays, alpha computed from position and heading.
+    """
+    _check_ego(boxes, "boxes")
+    G = boxes.shape[0]
+    names = np.asarray(names, dtype=str).reshape(-1)
+    if len(names) != G:
+        raise ValueError(f"got {len(names)} names for {G} boxes; pass one name per box")
+    if bbox is None:
+        if camera is None:
+            raise ValueError("pass either the 2D boxes (bbox) or the camera to project them with")
+        bbox = project_boxes_to_image(boxes, camera)[0]
+    fields = {"bbox": (bbox, (G, 4)), "truncated": (truncated, (G,)), "occluded": (occluded, (G,))}
+    anno = {"name": names}
+    for key, (value, shape) in fields.items():
+        arr = np.zeros(shape) if value is None else np.asarray(value, dtype=np.float64)
+        if arr.shape != shape:
+            raise ValueError(f"{key} has shape {arr.shape}, expected {shape} for {G} boxes")
+        anno[key] = arr
+    anno.update(_kitti_fields(boxes))
+    return anno
