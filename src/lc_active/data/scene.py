@@ -113,6 +113,18 @@ class SceneBatch:
             alpha=[t.to(device) for t in self.alpha],
         )
 
+    def pin_memory(self) -> "SceneBatch":
+        """A copy in pinned memory (called by ``DataLoader(pin_memory=True)``)."""
+        return replace(
+            self,
+            depth=self.depth.pin_memory(),
+            boxes=[t.pin_memory() for t in self.boxes],
+            bbox2d=[t.pin_memory() for t in self.bbox2d],
+            truncated=[t.pin_memory() for t in self.truncated],
+            occluded=[t.pin_memory() for t in self.occluded],
+            alpha=[t.pin_memory() for t in self.alpha],
+        )
+
 
 def collate_scenes(scenes: list[Scene]) -> SceneBatch:
     """Stack B scenes into a :class:`SceneBatch`; raises ``ValueError`` if their cameras differ."""

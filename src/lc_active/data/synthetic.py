@@ -23,7 +23,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -94,6 +94,12 @@ class GeneratorConfig:
     truncation_thresholds: tuple[float, float] = (0.15, 0.5)  # truncation ratio -> truncated flag 0 / 1 / 2
     dontcare_min_pixels: int = 20  # objects with fewer visible pixels are labelled DontCare
     dontcare_max_truncation: float = 0.75  # ... and so are objects truncated more than this
+
+    def __post_init__(self) -> None:
+        for f in fields(self):  # lists from a config file -> tuples, so the manifest compares equal
+            v = getattr(self, f.name)
+            if not isinstance(v, (int, float, str, bool)):
+                setattr(self, f.name, tuple(v))
 
     def camera(self) -> PinholeCamera:
         """The VKITTI camera at ``scale``."""

@@ -62,12 +62,21 @@ class SynthiaDataset(Dataset):
         root: folder holding ``train/`` and ``test/``.
         split: ``"train"`` or ``"test"``.
         only_with_car: keep only frames whose label file mentions ``Car`` (what the official index does).
-        max_frames: keep only the first ``max_frames`` frames (sorted by folder, then frame).
+        max_frames: keep only ``max_frames`` frames: the first ones (sorted by folder, then frame), or a
+            random subset drawn with ``subset_seed`` if given (like the paper's 233 / 2000-frame subsets).
+        subset_seed: seed of the random subset.
 
     Yields :class:`Scene` with ``frame_id = "<split>/<sequence>/<timestamp>/<frame>"``.
     """
 
-    def __init__(self, root: str | Path, split: str = "train", only_with_car: bool = True, max_frames: int | None = None):
+    def __init__(
+        self,
+        root: str | Path,
+        split: str = "train",
+        only_with_car: bool = True,
+        max_frames: int | None = None,
+        subset_seed: int | None = None,
+    ) -> None:
         self.root = Path(root)
         split_dir = self.root / split
         if not split_dir.is_dir():
@@ -83,7 +92,10 @@ class SynthiaDataset(Dataset):
                 self.items.append((fid, folder / "Depth" / f"{label.stem}.png", label))
         if not self.items:
             raise FileNotFoundError(f"no labelled frames under {split_dir}/<sequence>/<timestamp>/labels_kitti: {_HOW_TO_GET}")
-        if max_frames is not None:
+        if max_frames is not None and subset_seed is not None:
+            pick = np.random.default_rng(subset_seed).permutation(len(self.items))[:max_frames]
+            self.items = [self.items[i] for i in sorted(pick)]
+        elif max_frames is not None:
             self.items = self.items[:max_frames]
 
     @staticmethod
