@@ -36,7 +36,7 @@ loc_weight: 2.0                  # angle residual encoded as sin(pred - target)
 dir_weight: 0.2
 num_dir_bins: 2
 dir_offset: 0.0
-dir_limit_offset: 1.0
+dir_limit_offset: 0.0           # spec: 1; 0 is the value consistent with the [0, pi) -> bin 0 target (see SECOND docstring)
 
 # --- post-processing
 score_threshold: 0.3

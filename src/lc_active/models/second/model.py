@@ -36,6 +36,11 @@ class SECOND(nn.Module):
     Choose ``point_cloud_range`` / ``voxel_size`` so that the grid's x and y sizes are divisible by 8
     (the encoder's total stride); then a BEV cell is exactly 8 voxels wide and anchors sit at cell centres.
 
+    Direction: the target bin is ``floor(limit_period(yaw - dir_offset, 0, 2pi) / pi)`` and decoding is
+    ``limit_period(yaw - dir_offset, dir_limit_offset, pi) + dir_offset + pi * bin``; these agree only with
+    ``dir_limit_offset = 0`` (bin 0 <-> [0, pi)). The spec lists SECOND's ``direction_limit_offset: 1``,
+    which with this target decodes every box pi off (seen in our overfit run), so the default is 0.
+
     ``optim`` is not used by the module: it carries the optimiser/schedule hyper-parameters of the preset
     (see :func:`.optim.build_optimizer`) so that one config file holds the whole paper configuration.
     """
@@ -66,7 +71,7 @@ class SECOND(nn.Module):
         dir_weight: float = 0.2,
         num_dir_bins: int = 2,
         dir_offset: float = 0.0,
-        dir_limit_offset: float = 1.0,
+        dir_limit_offset: float = 0.0,
         score_threshold: float = 0.3,
         nms_iou_threshold: float = 0.01,
         nms_pre_max: int = 1000,

@@ -66,7 +66,7 @@ def decode_predictions(
     nms_post_max: int = 100,
     post_center_range: Sequence[float] | None = (0.0, -40.0, -2.2, 70.4, 40.0, 0.8),
     dir_offset: float = 0.0,
-    dir_limit_offset: float = 1.0,
+    dir_limit_offset: float = 0.0,
     iou_fn: Callable[[torch.Tensor, torch.Tensor], torch.Tensor] | None = None,
 ) -> list[dict[str, torch.Tensor]]:
     """Head outputs -> detections per sample.
