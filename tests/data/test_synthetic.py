@@ -1,0 +1,158 @@
+"""Synthetic generator: analytic ray casting, label geometry, visibility fields, determinism, the on-disk round trip."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from lc_active.data.synthetic import (
+    GeneratorConfig,
+    Primitives,
+    _layout,
+    _primitives,
+    ensure_synthetic_dataset,
+    generate_dataset,
+    generate_frame,
+    main,
+    raycast,
+)
+from lc_active.data.vkitti import VKittiDataset, occlusion_level
+from lc_active.geometry.camera import PinholeCamera
+from lc_active.geometry.frames import cam_to_ego
+
+CFG = GeneratorConfig(scale=0.25)
+CAM = CFG.camera()
+
+
+def empty_prims():
+    z = torch.zeros
+    return dict(box_centre=z(0, 3), box_axes=z(0, 3, 3), box_half=z(0, 3), box_owner=z(0, dtype=torch.int64),
+                cyl_centre=z(0, 3), cyl_axis=z(0, 3), cyl_radius=z(0), cyl_half=z(0), cyl_owner=z(0, dtype=torch.int64))  # fmt: skip
+
+
+def test_raycast_analytic_wall_cylinder_and_ground():
+    cam = PinholeCamera(64, 48, 40.0, 40.0, 32.0, 24.0)
+    p = empty_prims()
+    # a fronto-parallel box face at z = 10 covering x in [-2, 0], y in [-1, 1] (0.5 m deep)
+    p.update(box_centre=torch.tensor([[-1.0, 0.0, 10.25]]), box_axes=torch.eye(3)[None], box_half=torch.tensor([[1.0, 1.0, 0.25]]),
+             box_owner=torch.tensor([0]))  # fmt: skip
+    # a vertical cylinder (axis along camera y) of radius 1 centred at x = 3, z = 8
+    p.update(cyl_centre=torch.tensor([[3.0, 0.0, 8.0]]), cyl_axis=torch.tensor([[0.0, 1.0, 0.0]]),
+             cyl_radius=torch.tensor([1.0]), cyl_half=torch.tensor([5.0]), cyl_owner=torch.tensor([1]))  # fmt: skip
+    depth, owner, self_px, rect = raycast(cam, Primitives(**p), 2, camera_height=1.5, tile=(8, 8))
+    rays = cam.pixel_rays(dtype=torch.float64)
+    rx, ry = rays[..., 0], rays[..., 1]
+    # expected: box face, cylinder (solve (t rx - 3)^2 + (t - 8)^2 = 1 for the near root), ground, sky
+    in_face = (rx * 10 >= -2) & (rx * 10 <= 0) & (ry * 10).abs().le(1)
+    a, b, c = rx**2 + 1, -2 * (3 * rx + 8), 9 + 64 - 1
+    disc = b * b - 4 * a * c
+    t_cyl = (-b - disc.clamp(min=0).sqrt()) / (2 * a)
+    in_cyl = (disc >= 0) & ((t_cyl * ry).abs() <= 5)
+    t_ground = torch.where(ry > 0, 1.5 / ry, torch.full_like(ry, math.inf))
+    expected = torch.full_like(rx, math.inf)
+    expected = torch.where(in_face, torch.full_like(rx, 10.0), expected)
+    expected = torch.where(in_cyl & (t_cyl < expected), t_cyl, expected)
+    expected = torch.minimum(expected, t_ground)
+    finite = torch.isfinite(expected)
+    assert torch.equal(torch.isfinite(depth), finite)
+    torch.testing.assert_close(depth[finite].double(), expected[finite], atol=1e-4, rtol=1e-5)
+    assert torch.equal(owner == 0, in_face & (10 < t_ground))
+    assert self_px.tolist() == [int(in_face.sum()), int(in_cyl.sum())]
+    vv, uu = torch.nonzero(in_face, as_tuple=True)
+    assert rect[0].tolist() == [uu.min().item(), vv.min().item(), uu.max().item(), vv.max().item()]
+
+
+def test_same_seed_same_output_other_seed_differs():
+    a, b, c = generate_frame(CFG, 3, 1), generate_frame(CFG, 3, 1), generate_frame(CFG, 4, 1)
+    assert torch.equal(a.depth, b.depth) and a.labels == b.labels and np.array_equal(a.rgb, b.rgb)
+    assert not torch.equal(a.depth, c.depth)
+    assert not torch.equal(a.depth, generate_frame(CFG, 3, 2).depth)
+
+
+def test_ground_pixels_match_camera_height():
+    f = generate_frame(CFG, 0, 0)
+    v = torch.arange(CAM.height, dtype=torch.float64)[:, None].expand(CAM.height, CAM.width)
+    expected = CFG.camera_height * CAM.fy / (v + 0.5 - CAM.cy)
+    assert f.ground.sum() > 0.2 * f.ground.numel()
+    torch.testing.assert_close(f.depth[f.ground].double(), expected[f.ground], rtol=1e-5, atol=1e-4)
+    # the bottom-centre pixel sees the road right in front of the camera
+    assert f.ground[-1, CAM.width // 2]
+
+
+def test_round_trip_visible_pixels_inside_boxes_and_visibility_fields(tmp_path):
+    frames = 3
+    generate_dataset(tmp_path, frames, seed=7, cfg=CFG, world="w", progress=False)
+    ds = VKittiDataset(tmp_path, worlds=["w"], variations=["clone"], scale=CFG.scale)
+    assert len(ds) == frames
+    n_checked = 0
+    for i in range(frames):
+        f = generate_frame(CFG, 7, i)
+        s = ds[i]
+        assert s.camera == CAM and len(s.names) == len(f.labels)
+        # depth on disk = rendered depth within the 1 cm quantisation, sky = inf
+        fin = torch.isfinite(f.depth)
+        assert torch.equal(torch.isfinite(s.depth), fin)
+        assert (s.depth[fin] - f.depth[fin]).abs().max() <= 0.0051
+        pts = cam_to_ego(CAM.backproject(s.depth))  # (H, W, 3) ego frame
+        ray_len = CAM.pixel_rays().norm(dim=-1)
+        objects = [o for o in _layout(np.random.default_rng([7, i]), CFG)]
+        labelled = [o for o in objects if o.name is not None]
+        for j, lab in enumerate(f.labels):
+            mask = f.instance == j
+            visible = int(mask.sum())
+            assert visible > 0
+            # every visible pixel back-projects inside its 3D box (within depth quantisation)
+            x, y, z, l, w, h, yaw = s.boxes[j].tolist()
+            d = pts[mask] - torch.tensor([x, y, z])
+            c, sn = math.cos(yaw), math.sin(yaw)
+            local = torch.stack((c * d[:, 0] + sn * d[:, 1], -sn * d[:, 0] + c * d[:, 1], d[:, 2]), dim=-1)
+            tol = 0.006 * ray_len[mask][:, None] + 1e-3
+            assert (local.abs() <= torch.tensor([l, w, h]) / 2 + tol).all(), (i, j, lab["label"])
+            # occupancy = visible / pixels when drawn alone (rendered independently here)
+            ob = next(o for o in labelled if math.hypot(o.x - lab["z3d"], o.y + lab["x3d"]) < 1e-4)
+            alone = _primitives([ob], CFG.camera_height)
+            _, own, self_px, rect = raycast(CAM, alone, 1, CFG.camera_height)
+            assert int(self_px[0]) == int(f.self_pixels[j]) == int((own == 0).sum())
+            assert lab["occupr"] == pytest.approx(visible / int(self_px[0]), abs=1e-6)
+            assert float(s.occluded[j]) == float(occlusion_level(torch.tensor([lab["occupr"]]), CFG.occlusion_thresholds)[0])
+            # the 2D box is the object's pixel extent when drawn alone, and holds every visible pixel
+            vv, uu = torch.nonzero(mask, as_tuple=True)
+            assert s.bbox2d[j].tolist() == [float(v) for v in rect[0].tolist()]
+            assert uu.min() >= s.bbox2d[j, 0] and uu.max() <= s.bbox2d[j, 2] and vv.min() >= s.bbox2d[j, 1] and vv.max() <= s.bbox2d[j, 3]
+            # truncation: the label box drawn alone on a 3x canvas, its pixel rectangle's share outside the image
+            if lab["truncr"] < 1.0:
+                big = PinholeCamera(3 * CAM.width, 3 * CAM.height, CAM.fx, CAM.fy, CAM.cx + CAM.width, CAM.cy + CAM.height)
+                box_only = type(ob)(None, ob.x, ob.y, ob.yaw, ob.l, ob.w, ob.h, "", boxes=[(0, 0, ob.h / 2, ob.l / 2, ob.w / 2, ob.h / 2)])
+                _, _, _, r = raycast(big, _primitives([box_only], CFG.camera_height), 1, CFG.camera_height)
+                u0, v0, u1, v1 = (r[0] - torch.tensor([CAM.width, CAM.height] * 2)).tolist()
+                area = (u1 - u0 + 1) * (v1 - v0 + 1)
+                inside = max(0, min(u1, CAM.width - 1) - max(u0, 0) + 1) * max(0, min(v1, CAM.height - 1) - max(v0, 0) + 1)
+                assert lab["truncr"] == pytest.approx(1 - inside / area, abs=0.05), (i, j)
+            expected_name = "DontCare" if visible < CFG.dontcare_min_pixels or lab["truncr"] > CFG.dontcare_max_truncation else ob.name
+            assert s.names[j] == expected_name
+            n_checked += 1
+    assert n_checked >= 10
+
+
+def test_statistics_cli_and_manifest(tmp_path, capsys):
+    main(["--out", str(tmp_path), "--frames", "4", "--seed", "5", "--scale", "0.25", "--world", "train"])
+    out = capsys.readouterr().out
+    assert "cars per frame" in out and "distance histogram" in out and "occluded" in out
+    m = json.loads((tmp_path / "manifest_train.json").read_text())
+    assert m["seed"] == 5 and m["frames"] == 4 and m["generator"]["scale"] == 0.25 and m["camera"]["width"] == CAM.width
+    assert sum(m["statistics"]["distance_histogram"].values()) == m["statistics"]["label_counts"].get("Car", 0)
+
+
+def test_ensure_generates_once_and_refuses_other_parameters(tmp_path, capsys):
+    splits = {"train": {"frames": 2, "seed": 0}, "test": {"frames": 1, "seed": 1}}
+    ensure_synthetic_dataset(tmp_path, splits, {"scale": 0.25})
+    assert "Generating the synthetic 'train' split" in capsys.readouterr().out
+    ensure_synthetic_dataset(tmp_path, splits, {"scale": 0.25})
+    assert "Generating" not in capsys.readouterr().out
+    assert len(VKittiDataset(tmp_path, ["test"], ["clone"], scale=0.25)) == 1
+    with pytest.raises(ValueError, match="other parameters"):
+        ensure_synthetic_dataset(tmp_path, splits, {"scale": 0.25, "max_forward": 30.0})
+    with pytest.raises(ValueError, match="distinct seeds"):
+        ensure_synthetic_dataset(tmp_path, {"a": {"frames": 1, "seed": 0}, "b": {"frames": 1, "seed": 0}})
