@@ -1,0 +1,22 @@
+# AP after 0..3 curtains on the val set at every validation, after 0..eval_curtains on the test set;
+# checkpoints; LR monitor.
+val_sweep:
+  _target_: lc_active.callbacks.sweep.CurtainSweep
+  num_curtains: ${max_curtains}
+  name: sweep
+  noise: ${noise}
+  stages: [validate]
+sweep:
+  _target_: lc_active.callbacks.sweep.CurtainSweep
+  num_curtains: ${eval_curtains}
+  name: sweep
+  noise: ${noise}
+  stages: [test]
+checkpoint:
+  _target_: lightning.pytorch.callbacks.ModelCheckpoint
+  dirpath: ${paths.output_dir}/checkpoints
+  save_last: true
+  every_n_train_steps: 250
+lr_monitor:
+  _target_: lightning.pytorch.callbacks.LearningRateMonitor
+  logging_interval: step

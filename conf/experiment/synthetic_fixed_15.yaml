@@ -1,0 +1,8 @@
+# @package _global_
+# Baseline (paper Table 2): trained and evaluated with the fixed_15 planner and one curtain.
+defaults:
+  - synthetic_3curtains
+  - override /planner: fixed_15
+task_name: synthetic_fixed_15
+max_curtains: 1
+eval_curtains: 1

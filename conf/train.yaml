@@ -1,0 +1,25 @@
+# Training + evaluation of the active light-curtain detector. Compose with `+experiment=NAME`
+# (conf/experiment/); there is deliberately no `experiment` entry in this defaults list.
+defaults:
+  - data: synthetic
+  - sensor: vkitti_half
+  - lidar: single_beam
+  - curtain: default
+  - model: second_cpu
+  - planner: dp
+  - trainer: cpu
+  - logger: csv
+  - callbacks: default
+  - paths: default
+  - hydra: default
+  - _self_
+
+task_name: train
+seed: 0
+max_curtains: 3          # K: each training sample gets k ~ U{0..K} curtains (paper: 3)
+generation: online       # online = curtains from the current weights (Algorithm 1); offline = frozen initial weights
+noise: null              # curtain-return noise preset for training and the main sweep: null | paper10
+eval_curtains: 10        # the curtain sweep evaluates AP after 0..eval_curtains curtains
+uncertainty_reduce: mean # entropy over anchor rotations: mean (paper) | max
+test: true               # run the test-set sweep after training
+ckpt_path: null          # resume from this checkpoint (e.g. ${paths.output_dir}/checkpoints/last.ckpt)

@@ -1,0 +1,188 @@
+"""The sense-detect-plan loop, batched on the device of the depth maps.
+
+    single-beam (or N-beam) LiDAR -> points
+    for step k = 0..K:
+        detector(points) -> detections_k, per-anchor scores -> entropy map (bits, camera xz)
+        if k < K: planner(map) -> curtain profile; simulator(depth, profile) -> returns; points += returns
+
+Point clouds travel as one tensor ``(P, 5)`` with rows ``(batch_index, x, y, z, feature)`` in the **ego**
+frame (the detector's input convention); ``feature`` is the paper's intensity channel (LiDAR 1.0, curtain
+returns their intensity in [threshold, 1]), which tells the detector where a point came from.
+
+The same loop serves online curtain generation during training (per-sample curtain counts), the curtain
+sweep at evaluation, and the timing study (per-stage wall times).
+"""
+
+from __future__ import annotations
+
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+import torch
+
+from lc_active.geometry.bev import BevGrid
+from lc_active.geometry.frames import cam_to_ego
+from lc_active.sensors.curtain import CurtainSimulator
+from lc_active.sensors.noise import CurtainNoise
+from lc_active.uncertainty import uncertainty_map
+
+__all__ = ["ActivePerception", "Step", "STAGES"]
+
+STAGES = ("lidar", "detector", "uncertainty", "planning", "curtain")
+
+
+@dataclass
+class Step:
+    """What the loop saw and did at step k (after k curtains).
+
+    Attributes:
+        points: (P, 5) the cloud the detector saw (ego frame, see module docstring).
+        detections: B dicts ``boxes`` (D, 7) ego and ``scores`` (D,) (only when detections are requested).
+        uncertainty: (B, nx, nz) entropy map in bits on ``grid`` (None at the last step).
+        grid: the map's ``BevGrid`` (camera xz).
+        profile: (B, T, 2) the curtain placed from this step's map (None at the last step).
+        feasible: (B,) bool, whether that curtain satisfied the device limits.
+        num_returns: (B,) long, curtain returns fused after this step.
+        timings: seconds per stage spent at this step (``STAGES``).
+    """
+
+    points: torch.Tensor
+    detections: list[dict[str, torch.Tensor]] | None = None
+    uncertainty: torch.Tensor | None = None
+    grid: BevGrid | None = None
+    profile: torch.Tensor | None = None
+    feasible: torch.Tensor | None = None
+    num_returns: torch.Tensor | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+class ActivePerception:
+    """The active-perception loop (see module docstring).
+
+    Args:
+        lidar: the initial sensor, ``lidar(depth (B,H,W), camera) -> (P, 5)`` camera-frame points.
+        simulator: the light-curtain simulator (it carries the device the planner must also use).
+        planner: any planner with ``plan(map (B,nx,nz), grid, generator) -> Plan`` (``Plan.profile``).
+        noise: optional curtain-return noise.
+        uncertainty_reduce: how entropy is aggregated over anchor rotations, ``"mean"`` (paper) or ``"max"``.
+    """
+
+    def __init__(
+        self,
+        lidar,
+        simulator: CurtainSimulator,
+        planner,
+        noise: CurtainNoise | None = None,
+        uncertainty_reduce: str = "mean",
+    ) -> None:
+        self.lidar = lidar
+        self.simulator = simulator
+        self.planner = planner
+        self.noise = noise
+        self.uncertainty_reduce = uncertainty_reduce
+
+    @property
+    def device_model(self):
+        """The light-curtain device shared by planner and simulator."""
+        return self.simulator.device
+
+    def check_camera(self, camera) -> None:
+        """Raise if the scenes' camera is not the one the light-curtain device was built for."""
+        mine = self.device_model.camera
+        fields = ("width", "height", "fx", "fy", "cx", "cy")
+        if any(abs(getattr(mine, f) - getattr(camera, f)) > 1e-6 * max(1.0, abs(getattr(mine, f))) for f in fields):
+            raise ValueError(
+                f"the scenes' camera {camera} differs from the light-curtain device's camera {mine}; "
+                "pick the sensor preset that matches the dataset (e.g. sensor=vkitti_half for the synthetic "
+                "default, sensor=vkitti for Virtual KITTI, sensor=synthia for SYNTHIA)"
+            )
+
+    @staticmethod
+    @contextmanager
+    def _timer(timings: dict[str, float], stage: str, sync: bool):
+        if sync:
+            torch.cuda.synchronize()
+        start = time.perf_counter()
+        yield
+        if sync:
+            torch.cuda.synchronize()
+        timings[stage] = timings.get(stage, 0.0) + time.perf_counter() - start
+
+    def initial_points(self, depth: torch.Tensor, camera) -> torch.Tensor:
+        """(P, 5) ego-frame LiDAR points for depth maps (B, H, W)."""
+        pts = self.lidar(depth, camera)
+        return torch.cat((pts[:, :1], cam_to_ego(pts[:, 1:])), dim=1)
+
+    @torch.no_grad()
+    def run(
+        self,
+        detector,
+        depth: torch.Tensor,
+        camera,
+        num_curtains: int | torch.Tensor,
+        detect_every_step: bool = True,
+        generator: torch.Generator | None = None,
+        planner=None,
+        noise: CurtainNoise | None | str = "default",
+    ) -> list[Step]:
+        """Run the loop on a batch.
+
+        Args:
+            detector: a ``SECOND``-like module (``forward(points, batch_size)``, ``predict``, ``anchors``);
+                it is run in eval mode (BatchNorm running statistics) and restored to its mode afterwards.
+            depth: (B, H, W) planar depth maps (m) on the compute device.
+            camera: the depth maps' ``PinholeCamera`` (must match the device's).
+            num_curtains: K for all samples, or (B,) per-sample counts (training: k ~ U{0..K}); the loop runs
+                max(k) curtains and sample b stops fusing returns after its own k_b.
+            detect_every_step: decode detections at every step (evaluation), or only return clouds (training).
+            generator: random source for random planners and noise.
+            planner, noise: override the loop's planner / noise for this call (``noise=None`` = no noise).
+        Returns:
+            K_max + 1 ``Step`` records; ``steps[k].points`` is the cloud after k curtains, and for per-sample
+            counts ``steps[-1].points`` holds, for every sample b, its cloud after exactly k_b curtains.
+        """
+        self.check_camera(camera)
+        planner = planner or self.planner
+        noise = self.noise if noise == "default" else noise
+        batch = depth.shape[0]
+        counts = torch.as_tensor(num_curtains, device=depth.device).long().expand(batch)
+        k_max = int(counts.max()) if batch else 0
+        sync = depth.is_cuda
+        was_training = detector.training
+        detector.eval()
+        try:
+            timings: dict[str, float] = {}
+            with self._timer(timings, "lidar", sync):
+                points = self.initial_points(depth, camera)
+            steps = []
+            for k in range(k_max + 1):
+                step = Step(points=points, timings=timings)
+                last = k == k_max
+                if last and not detect_every_step:
+                    steps.append(step)
+                    break
+                with self._timer(timings, "detector", sync):
+                    outputs = detector(points, batch)
+                    if detect_every_step:
+                        step.detections = detector.predict(outputs)
+                if not last:
+                    with self._timer(timings, "uncertainty", sync):
+                        step.uncertainty, step.grid = uncertainty_map(outputs["cls_logits"], detector.anchors, self.uncertainty_reduce)
+                    with self._timer(timings, "planning", sync):
+                        plan = planner.plan(step.uncertainty, step.grid, generator=generator)
+                        step.profile, step.feasible = plan.profile, plan.feasible
+                    with self._timer(timings, "curtain", sync):
+                        returns = self.simulator(depth, step.profile.to(depth.dtype))
+                        if noise is not None:
+                            returns = noise(returns, self.simulator, generator)
+                        new = returns.points
+                        new = new[counts[new[:, 0].long()] > k]  # samples that already have their k_b curtains
+                        step.num_returns = torch.bincount(new[:, 0].long(), minlength=batch)
+                        new = torch.cat((new[:, :1], cam_to_ego(new[:, 1:4]), new[:, 4:5]), dim=1)
+                        points = torch.cat((points, new.to(points.dtype)))
+                steps.append(step)
+                timings = {}
+            return steps
+        finally:
+            detector.train(was_training)

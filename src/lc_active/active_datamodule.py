@@ -1,0 +1,119 @@
+"""Scene loaders that turn each batch into detector inputs with online-generated light curtains.
+
+Right after a batch of scenes reaches the training device, ``on_after_batch_transfer`` draws a curtain
+count k ~ U{0..K} per training sample (Algorithm 1 of the paper) and runs ``ActivePerception`` with the
+LightningModule's **current** detector weights (eval mode, no gradients) to produce each sample's cloud:
+single-beam LiDAR + its k curtains. Validation and test batches get the single-beam cloud (k = 0); their
+curtain sweeps are run by the callbacks.
+
+``generation="offline"`` is the paper's ablation: curtains come from a frozen copy of the detector taken
+at the first training batch (the initial weights), so they never adapt to the model being trained.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+
+import lightning as L
+import torch
+
+from lc_active.active import ActivePerception
+from lc_active.data.datamodule import SceneDataModule
+from lc_active.data.scene import SceneBatch
+
+__all__ = ["ActiveBatch", "ActiveDataModule"]
+
+
+@dataclass
+class ActiveBatch:
+    """A batch ready for the detector.
+
+    Attributes:
+        scenes: the raw scenes (depth, camera, GT) on the compute device.
+        points: (P, 5) fused clouds ``(batch_index, x, y, z, feature)``, ego frame.
+        num_curtains: (B,) long, curtains fused into each sample's cloud.
+    """
+
+    scenes: SceneBatch
+    points: torch.Tensor
+    num_curtains: torch.Tensor
+
+    def __len__(self) -> int:
+        return len(self.scenes)
+
+
+class ActiveDataModule(L.LightningDataModule):
+    """Scene loaders + online curtain generation (see module docstring).
+
+    Args:
+        scenes: the ``SceneDataModule`` that loads raw scenes (datasets, batch size, workers).
+        loop: the active-perception loop (LiDAR, planner, curtain simulator, noise).
+        max_curtains: K, the largest number of training curtains (paper: 3; 0 = single-beam only).
+        generation: ``"online"`` (current weights, the paper's method) or ``"offline"`` (frozen initial weights).
+        seed: seed of the per-sample curtain counts and of random planners during training.
+    """
+
+    def __init__(self, scenes: SceneDataModule, loop: ActivePerception, max_curtains: int = 3, generation: str = "online", seed: int = 0) -> None:
+        super().__init__()
+        if generation not in ("online", "offline"):
+            raise ValueError(f"generation must be 'online' or 'offline', got {generation!r}")
+        if max_curtains < 0:
+            raise ValueError(f"max_curtains must be >= 0, got {max_curtains}")
+        self.scenes = scenes
+        self.loop = loop
+        self.max_curtains = max_curtains
+        self.generation = generation
+        self.seed = seed
+        self._frozen_detector = None
+
+    def prepare_data(self) -> None:
+        self.scenes.prepare_data()
+
+    def setup(self, stage: str | None = None) -> None:
+        self.scenes.setup(stage)
+
+    def train_dataloader(self):
+        return self.scenes.train_dataloader()
+
+    def val_dataloader(self):
+        return self.scenes.val_dataloader()
+
+    def test_dataloader(self):
+        return self.scenes.test_dataloader()
+
+    def generation_detector(self) -> torch.nn.Module:
+        """The detector whose uncertainty places the training curtains."""
+        detector = self.trainer.lightning_module.detector
+        if self.generation == "online":
+            return detector
+        if self._frozen_detector is None:
+            self._frozen_detector = copy.deepcopy(detector).eval().requires_grad_(False)
+        return self._frozen_detector
+
+    def _generator(self, device: torch.device) -> torch.Generator:
+        """Per-step random source, different on every rank and step, reproducible for a seed."""
+        trainer = self.trainer
+        seed = self.seed * 1_000_003 + trainer.global_step * 997 + trainer.global_rank
+        return torch.Generator(device=device).manual_seed(seed)
+
+    def sample_curtain_counts(self, batch_size: int, generator: torch.Generator) -> torch.Tensor:
+        """(B,) curtain counts k ~ U{0..K}."""
+        return torch.randint(0, self.max_curtains + 1, (batch_size,), generator=generator, device=generator.device)
+
+    def on_after_batch_transfer(self, batch, dataloader_idx: int):
+        if not isinstance(batch, SceneBatch):
+            return batch
+        scenes = batch
+        trainer = getattr(self, "trainer", None)
+        training = trainer is not None and trainer.training
+        if training and self.max_curtains > 0:
+            gen = self._generator(scenes.depth.device)
+            counts = self.sample_curtain_counts(len(scenes), gen)
+            steps = self.loop.run(self.generation_detector(), scenes.depth, scenes.camera, counts, detect_every_step=False, generator=gen)
+            points = steps[-1].points
+        else:
+            counts = torch.zeros(len(scenes), dtype=torch.long, device=scenes.depth.device)
+            self.loop.check_camera(scenes.camera)
+            points = self.loop.initial_points(scenes.depth, scenes.camera)
+        return ActiveBatch(scenes, points, counts)

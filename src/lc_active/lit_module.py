@@ -1,0 +1,74 @@
+"""LightningModule: the detector, its losses and its optimiser.
+
+Training batches arrive from ``ActiveDataModule.on_after_batch_transfer`` already holding the fused point
+cloud of each sample (single-beam LiDAR + its k curtains, generated with this module's current weights),
+so ``training_step`` is plain supervised learning in train mode. Evaluation (the curtain sweep, noise,
+timing, figures) is done by callbacks in ``lc_active.callbacks``.
+"""
+
+from __future__ import annotations
+
+import lightning as L
+import torch
+
+from lc_active.models.second.optim import build_optimizer
+
+__all__ = ["ActiveDetectorModule", "training_targets"]
+
+
+def training_targets(boxes: list[torch.Tensor], names: list[list[str]], classes: tuple[str, ...]) -> list[torch.Tensor]:
+    """GT boxes of the trained classes per sample (the paper drops every other class, DontCare included)."""
+    out = []
+    for b, n in zip(boxes, names):
+        keep = torch.tensor([name in classes for name in n], dtype=torch.bool, device=b.device)
+        out.append(b[keep] if len(n) else b.reshape(0, 7))
+    return out
+
+
+class ActiveDetectorModule(L.LightningModule):
+    """Wraps a ``SECOND`` detector.
+
+    Args:
+        detector: the detector (``forward(points, batch_size)``, ``loss``, ``predict``, ``optim_hparams``).
+        classes: trained classes (paper: Car only).
+        total_steps: length of the one-cycle schedule; ``None`` = the trainer's estimated stepping batches.
+    """
+
+    def __init__(self, detector: torch.nn.Module, classes: tuple[str, ...] = ("Car",), total_steps: int | None = None) -> None:
+        super().__init__()
+        self.detector = detector
+        self.classes = tuple(classes)
+        self.total_steps = total_steps
+        self.save_hyperparameters(ignore=["detector"])
+
+    def forward(self, points: torch.Tensor, batch_size: int) -> dict[str, torch.Tensor]:
+        return self.detector(points, batch_size)
+
+    def training_step(self, batch, batch_idx: int) -> torch.Tensor:
+        scenes = batch.scenes
+        outputs = self.detector(batch.points, len(scenes))
+        losses = self.detector.loss(outputs, training_targets(scenes.boxes, scenes.names, self.classes))
+        bs = len(scenes)
+        self.log("train/loss", losses["loss"], prog_bar=True, batch_size=bs)
+        for key in ("cls", "loc", "dir"):
+            self.log(f"train/{key}", losses[key], batch_size=bs)
+        self.log("train/curtains", batch.num_curtains.float().mean(), batch_size=bs)
+        self.log("train/points", batch.points.new_tensor(batch.points.shape[0] / bs), batch_size=bs)
+        return losses["loss"]
+
+    def validation_step(self, batch, batch_idx: int) -> None:
+        """Validation loss on the single-beam cloud; AP sweeps are computed by the curtain-sweep callback."""
+        scenes = batch.scenes
+        outputs = self.detector(batch.points, len(scenes))
+        losses = self.detector.loss(outputs, training_targets(scenes.boxes, scenes.names, self.classes))
+        self.log("val/loss", losses["loss"], prog_bar=True, batch_size=len(scenes), sync_dist=True)
+
+    def test_step(self, batch, batch_idx: int) -> None:
+        """Nothing to compute per batch: the callbacks run the loop on test batches."""
+
+    def configure_optimizers(self):
+        total = self.total_steps or int(self.trainer.estimated_stepping_batches)
+        hparams = dict(getattr(self.detector, "optim_hparams", {}))
+        hparams.pop("total_steps", None)
+        optimizer, scheduler = build_optimizer(self.parameters(), total_steps=max(total, 1), **hparams)
+        return {"optimizer": optimizer, "lr_scheduler": {"scheduler": scheduler, "interval": "step"}}

@@ -1,0 +1,76 @@
+"""Train the active light-curtain detector: ``python -m lc_active.train +experiment=synthetic_3curtains``.
+
+Composes ``conf/train.yaml``, builds the device, sensors, planner and detector, trains with online curtains
+and (``test=true``) runs the test-set curtain sweep with the final weights.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import hydra
+import lightning as L
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from lc_active.active import ActivePerception
+from lc_active.active_datamodule import ActiveDataModule
+from lc_active.lit_module import ActiveDetectorModule
+from lc_active.sensors.curtain import CurtainSimulator
+from lc_active.sensors.noise import CurtainNoise
+
+CONFIG_DIR = str(Path(__file__).resolve().parents[2] / "conf")
+
+__all__ = ["build", "train", "main"]
+
+
+def build_loop(cfg: DictConfig, planner_cfg: DictConfig | None = None) -> ActivePerception:
+    """LiDAR + curtain simulator + planner sharing one light-curtain device."""
+    device = instantiate(cfg.sensor)
+    simulator = CurtainSimulator(device, **cfg.curtain)
+    planner = instantiate(planner_cfg if planner_cfg is not None else cfg.planner, device=device)
+    noise = CurtainNoise.preset(cfg.noise) if cfg.noise else None
+    return ActivePerception(instantiate(cfg.lidar), simulator, planner, noise, cfg.uncertainty_reduce)
+
+
+def build(cfg: DictConfig) -> tuple[ActiveDataModule, ActiveDetectorModule, L.Trainer]:
+    """Instantiate the data module, the LightningModule and the trainer from a composed config."""
+    loop = build_loop(cfg)
+    datamodule = ActiveDataModule(instantiate(cfg.data), loop, cfg.max_curtains, cfg.generation, cfg.seed)
+    module = ActiveDetectorModule(instantiate(cfg.model))
+    callbacks = [instantiate(c) for c in (cfg.get("callbacks") or {}).values() if c is not None]
+    loggers = [instantiate(lg) for lg in (cfg.get("logger") or {}).values() if lg is not None]
+    trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
+    return datamodule, module, trainer
+
+
+def train(cfg: DictConfig) -> dict[str, float]:
+    """Fit (and test) as configured; returns the trainer's final metrics."""
+    L.seed_everything(cfg.seed, workers=True)
+    datamodule, module, trainer = build(cfg)
+    if trainer.is_global_zero:
+        out = Path(cfg.paths.output_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    try:
+        trainer.fit(module, datamodule=datamodule, ckpt_path=cfg.ckpt_path)
+        if cfg.test:
+            trainer.test(module, datamodule=datamodule)
+    finally:
+        if any(type(lg).__name__ == "WandbLogger" for lg in trainer.loggers):
+            import wandb
+
+            wandb.finish()
+    return {k: float(v) for k, v in trainer.callback_metrics.items()}
+
+
+@hydra.main(version_base="1.3", config_path=CONFIG_DIR, config_name="train")
+def main(cfg: DictConfig) -> float | None:
+    os.environ.setdefault("WANDB_MODE", "offline")
+    metrics = train(cfg)
+    return metrics.get("val/loss")
+
+
+if __name__ == "__main__":
+    main()
