@@ -305,12 +305,12 @@ def evaluate(
         (``aos`` at the 2D-box thresholds; only when no detection has alpha = -10). With more than one
         class, every key is prefixed with ``"{Class}/"``.
     """
-    if len(gt_annos) != len(dt_annos):
-        raise ValueError(
-            f"got {len(gt_annos)} GT frames but {len(dt_annos)} detection frames; pass one detection dict per "
-            "GT frame, in the same order (an empty dict of empty arrays for a frame without detections)"
-        )
     gts, dts = _check_annos(gt_annos, "gt", _GT_KEYS), _check_annos(dt_annos, "dt", _DT_KEYS)
+    if len(gts) != len(dts):
+        raise ValueError(
+            f"got {len(gts)} GT frames but {len(dts)} detection frames; pass one detection dict per GT frame, "
+            "in the same order (a dict of empty arrays for a frame without detections)"
+        )
     for cls in classes:
         if cls.lower() not in IOU_SETTINGS:
             raise ValueError(f"unknown class {cls!r}: the KITTI protocol defines {sorted(IOU_SETTINGS)}")
