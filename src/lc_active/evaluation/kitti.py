@@ -101,10 +101,17 @@ NEAR_PLANE_M = 0.01
 # input checks and flattening
 
 
-def _check_annos(annos, kind: str, keys: tuple[str, ...]) -> list[dict[str, np.ndarray]]:
+def _flatten(annos, kind: str, keys: tuple[str, ...]) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """Check per-frame annotation dicts and concatenate them.
+
+    Returns:
+        One dict with every frame's objects concatenated (float64 arrays, ``name`` as str, plus
+        ``lname``: lower-case names) and the number of objects per frame (F,) int64.
+    """
     if isinstance(annos, Mapping) or not isinstance(annos, Sequence):
         raise ValueError(f"{kind}_annos must be a list of per-frame annotation dicts, got {type(annos).__name__}")
-    out = []
+    shapes = {k: (4,) if k == "bbox" else (3,) if k in ("dimensions", "location") else () for k in keys}
+    frames = []
     for f, anno in enumerate(annos):
         if not isinstance(anno, Mapping):
             raise ValueError(f"{kind}_annos[{f}] must be a dict, got {type(anno).__name__}")
@@ -115,7 +122,7 @@ def _check_annos(annos, kind: str, keys: tuple[str, ...]) -> list[dict[str, np.n
         n = len(names)
         a = {"name": names}
         for k in keys[1:]:
-            want = (n, 4) if k == "bbox" else (n, 3) if k in ("dimensions", "location") else (n,)
+            want = (n, *shapes[k])
             arr = np.asarray(anno[k], dtype=np.float64)
             if arr.size == 0 and n == 0:
                 arr = arr.reshape(want)
@@ -125,23 +132,24 @@ def _check_annos(annos, kind: str, keys: tuple[str, ...]) -> list[dict[str, np.n
                     "every array holds one row per object"
                 )
             a[k] = arr
-        dontcare = np.char.lower(names) == "dontcare"
-        for k in keys[1:]:
-            rows = a[k] if k == "bbox" else a[k][~dontcare]  # DontCare rows carry only a 2D box
-            if not np.isfinite(rows).all():
-                raise ValueError(f"{kind}_annos[{f}]['{k}'] contains NaN or infinite values; fix or drop those objects")
-        if (a["dimensions"][~dontcare] < 0).any():
-            raise ValueError(f"{kind}_annos[{f}]['dimensions'] has negative sizes (only DontCare rows may)")
-        out.append(a)
-    return out
-
-
-def _concat(annos: list[dict[str, np.ndarray]], keys: tuple[str, ...]):
-    """All frames' objects in one dict of arrays, and the number of objects per frame (F,)."""
-    counts = np.array([len(a["name"]) for a in annos], dtype=np.int64)
-    empty = {k: np.zeros((0, 4) if k == "bbox" else (0, 3) if k in ("dimensions", "location") else 0) for k in keys}
-    empty["name"] = np.zeros(0, dtype=str)
-    return {k: np.concatenate([empty[k], *(a[k] for a in annos)]) for k in keys}, counts
+        frames.append(a)
+    counts = np.array([len(a["name"]) for a in frames], dtype=np.int64)
+    cat = {k: np.concatenate([np.zeros((0, *shapes[k])), *(a[k] for a in frames)]) for k in keys[1:]}
+    cat["name"] = np.concatenate([np.zeros(0, dtype=str), *(a["name"] for a in frames)])
+    cat["lname"] = np.char.lower(cat["name"])
+    frame_of = np.repeat(np.arange(len(frames)), counts)
+    real = cat["lname"] != "dontcare"  # DontCare rows carry only a 2D box
+    for k in keys[1:]:
+        finite = np.isfinite(cat[k])
+        bad = ~(finite.all(1) if finite.ndim == 2 else finite) & (real | (k == "bbox"))
+        if bad.any():
+            raise ValueError(
+                f"{kind}_annos[{frame_of[bad][0]}]['{k}'] contains NaN or infinite values; fix or drop those objects"
+            )
+    bad = (cat["dimensions"] < 0).any(1) & real
+    if bad.any():
+        raise ValueError(f"{kind}_annos[{frame_of[bad][0]}]['dimensions'] has negative sizes (only DontCare rows may)")
+    return cat, counts
 
 
 def _frame_pairs(n_a: np.ndarray, n_b: np.ndarray):
@@ -174,25 +182,27 @@ def _ego_boxes(a: dict[str, np.ndarray]) -> torch.Tensor:
 # the protocol
 
 
-def _greedy_match(order, cd, cg, grank, key, assigned, n_gt):
-    """Sequential KITTI matching over the GTs of every frame at once, for T score thresholds at once.
+def _greedy_match(cd, cg, rank, key, n_det, n_gt):
+    """Sequential KITTI matching of the GTs of all frames at once, for T score thresholds at once.
+
+    GTs are processed in rounds of increasing ``rank``; GTs in one round must not share candidate
+    detections (then their order does not matter), and GTs that do share must have ranks in label order.
 
     Args:
-        order: (C,) candidate permutation sorted by (gt rank within frame, gt, det).
-        cd, cg, grank: (C,) candidate (det, gt) pairs (global indices) and the GT's index within its frame.
-        key: (T, C) preference of each candidate (higher wins, first det wins ties); -inf = unavailable.
-        assigned: (T, num_dets) bool, detections already taken; updated in place.
+        cd, cg: (C,) candidate (detection, GT) pairs, as indices in ``[0, n_det)`` and ``[0, n_gt)``, sorted
+            by (rank, GT, detection in label order).
+        rank: (C,) the round of each candidate's GT.
+        key: (T, C) preference of each candidate (higher wins, first detection wins ties); -inf = unavailable.
     Returns:
-        (T, n_gt) index of the detection matched to each GT, -1 where none.
+        ``chosen`` (T, n_gt): the detection matched to each GT, -1 where none; ``assigned`` (T, n_det) bool.
     """
     T = key.shape[0]
     chosen = np.full((T, n_gt), -1, dtype=np.int64)
-    cd, cg, grank, key = cd[order], cg[order], grank[order], key[:, order]
-    bounds = np.searchsorted(grank, np.arange(grank[-1] + 2 if len(grank) else 1))
-    # GTs of equal rank are in different frames, so their candidate detections are disjoint.
+    assigned = np.zeros((T, n_det), dtype=bool)
+    if len(cd) == 0:
+        return chosen, assigned
+    bounds = np.flatnonzero(np.r_[True, rank[1:] != rank[:-1], True])
     for lo, hi in zip(bounds[:-1], bounds[1:]):
-        if lo == hi:
-            continue
         d, g = cd[lo:hi], cg[lo:hi]
         k = np.where(assigned[:, d], -np.inf, key[:, lo:hi])
         starts = np.flatnonzero(np.r_[True, g[1:] != g[:-1]])
@@ -204,7 +214,7 @@ def _greedy_match(order, cd, cg, grank, key, assigned, n_gt):
         det = d[first[t_idx, s_idx]]
         assigned[t_idx, det] = True
         chosen[t_idx, g[starts[s_idx]]] = det
-    return chosen
+    return chosen, assigned
 
 
 def _thresholds(tp_scores: np.ndarray, num_gt: int) -> np.ndarray:
@@ -235,7 +245,7 @@ def _ap(curve: np.ndarray) -> tuple[float, float]:
 
 def _eval_metric(ov, pd, pg, gt, dt, gt_rank, dc_hit, thr, difficulty, cls, compute_aos):
     """AP11, AP_R40 (and AOS versions) of one class, metric, IoU threshold and difficulty."""
-    names_gt, names_dt = np.char.lower(gt["name"]), np.char.lower(dt["name"])
+    names_gt, names_dt = gt["lname"], dt["lname"]
     h_gt = gt["bbox"][:, 3] - gt["bbox"][:, 1]
     h_dt = np.abs(dt["bbox"][:, 3] - dt["bbox"][:, 1])
     hard = (
@@ -247,41 +257,50 @@ def _eval_metric(ov, pd, pg, gt, dt, gt_rank, dc_hit, thr, difficulty, cls, comp
     ign_gt = np.where(is_cls & ~hard, 0, np.where(is_cls | (names_gt == _NEUTRAL.get(cls, "\0")), 1, -1))
     ign_dt = np.where(h_dt < _MIN_HEIGHT[difficulty], 1, np.where(names_dt == cls, 0, -1))
     n_valid = int((ign_gt == 0).sum())
-    score = dt["score"]
 
     c = (ov > thr) & (ign_gt[pg] != -1) & (ign_dt[pd] != -1)
-    cd, cg, cov = pd[c], pg[c], ov[c]
-    order = np.lexsort((cd, cg, gt_rank[cg]))
-    n_dt, n_gt = len(score), len(ign_gt)
+    # Work on the detections and GTs that take part in matching, renumbered 0.. in label order.
+    ud, cd = np.unique(pd[c], return_inverse=True)
+    ug, cg = np.unique(pg[c], return_inverse=True)
+    cov = ov[c]
+    # A GT sharing no candidate detection with another GT can be matched in the first round; the others
+    # follow in rounds by their index within the frame, which is the reference's sequential order.
+    shared = np.bincount(cd, minlength=len(ud))[cd] > 1
+    alone = np.bincount(cg, weights=shared, minlength=len(ug)) == 0
+    rank = np.where(alone, 0, 1 + gt_rank[ug])[cg]
+    order = np.lexsort((cd, cg, rank))
+    cd, cg, cov, rank = cd[order], cg[order], cov[order], rank[order]
+    score, dign, gign = dt["score"], ign_dt[ud], ign_gt[ug]
 
-    # pass 1: highest score wins; scores of true positives pick the thresholds
-    chosen = _greedy_match(order, cd, cg, gt_rank[cg], score[cd][None], np.zeros((1, n_dt), bool), n_gt)[0]
-    tp1 = (chosen >= 0) & (ign_gt == 0)
-    tp1[tp1] &= ign_dt[chosen[tp1]] == 0
-    thresholds = _thresholds(score[chosen[tp1]], n_valid)
+    # pass 1: highest score wins; the scores of the true positives pick the thresholds
+    chosen = _greedy_match(cd, cg, rank, score[ud][cd][None], len(ud), len(ug))[0][0]
+    tp1 = (chosen >= 0) & (gign == 0)
+    tp1[tp1] &= dign[chosen[tp1]] == 0
+    thresholds = _thresholds(score[ud][chosen[tp1]], n_valid)
     T = len(thresholds)
     if T == 0:
         return (0.0, 0.0), ((0.0, 0.0) if compute_aos else None)
 
     # pass 2, all thresholds at once: largest IoU among counted detections, else the first ignored one
-    above = score[None, :] >= thresholds[:, None]  # (T, n_dt)
-    pref = np.where(ign_dt[cd] == 0, 2.0 + cov, 1.0)
-    key = np.where(above[:, cd], pref[None], -np.inf)
-    assigned = np.zeros((T, n_dt), bool)
-    chosen = _greedy_match(order, cd, cg, gt_rank[cg], key, assigned, n_gt)
-    matched = (chosen >= 0) & (ign_gt == 0)[None]
-    det_ign = ign_dt[np.maximum(chosen, 0)]
-    tp_mask = matched & (det_ign == 0)
+    above = score[ud][None, :] >= thresholds[:, None]  # (T, U)
+    key = np.where(above[:, cd], np.where(dign[cd] == 0, 2.0 + cov, 1.0)[None], -np.inf)
+    chosen, assigned = _greedy_match(cd, cg, rank, key, len(ud), len(ug))
+    tp_mask = (chosen >= 0) & (gign == 0)[None] & (dign[np.maximum(chosen, 0)] == 0)
     tp = tp_mask.sum(1)
-    counted = above & (ign_dt == 0)[None]
-    fp = (counted & ~assigned).sum(1)
-    if dc_hit is not None:
-        fp -= (counted & ~assigned & dc_hit[None]).sum(1)
+    # FP: counted detections above the threshold that no GT took
+    counted_scores = np.sort(score[ign_dt == 0])
+    n_above = len(counted_scores) - np.searchsorted(counted_scores, thresholds, side="left")
+    fp = n_above - (assigned & (dign == 0)[None]).sum(1)
+    if dc_hit is not None:  # ... minus those inside a DontCare region (2D metric)
+        dc_det = np.flatnonzero(dc_hit & (ign_dt == 0))
+        where = np.minimum(np.searchsorted(ud, dc_det), max(len(ud) - 1, 0))
+        taken = assigned[:, where] & (ud[where] == dc_det)[None] if len(ud) else np.zeros((T, len(dc_det)), bool)
+        fp -= ((score[dc_det][None, :] >= thresholds[:, None]) & ~taken).sum(1)
     precision = np.divide(tp, tp + fp, out=np.zeros(T), where=(tp + fp) > 0)
     ap = _ap(precision)
     if not compute_aos:
         return ap, None
-    delta = gt["alpha"][None, :] - dt["alpha"][np.maximum(chosen, 0)]
+    delta = gt["alpha"][ug][None, :] - dt["alpha"][ud][np.maximum(chosen, 0)]
     similarity = np.where(tp_mask, (1.0 + np.cos(delta)) / 2.0, 0.0).sum(1)
     return ap, _ap(np.divide(similarity, tp + fp, out=np.zeros(T), where=(tp + fp) > 0))
 
@@ -305,23 +324,22 @@ def evaluate(
         (``aos`` at the 2D-box thresholds; only when no detection has alpha = -10). With more than one
         class, every key is prefixed with ``"{Class}/"``.
     """
-    gts, dts = _check_annos(gt_annos, "gt", _GT_KEYS), _check_annos(dt_annos, "dt", _DT_KEYS)
-    if len(gts) != len(dts):
+    gt, n_gt = _flatten(gt_annos, "gt", _GT_KEYS)
+    dt, n_dt = _flatten(dt_annos, "dt", _DT_KEYS)
+    if len(n_gt) != len(n_dt):
         raise ValueError(
-            f"got {len(gts)} GT frames but {len(dts)} detection frames; pass one detection dict per GT frame, "
+            f"got {len(n_gt)} GT frames but {len(n_dt)} detection frames; pass one detection dict per GT frame, "
             "in the same order (a dict of empty arrays for a frame without detections)"
         )
     for cls in classes:
         if cls.lower() not in IOU_SETTINGS:
             raise ValueError(f"unknown class {cls!r}: the KITTI protocol defines {sorted(IOU_SETTINGS)}")
-    gt, n_gt = _concat(gts, _GT_KEYS)
-    dt, n_dt = _concat(dts, _DT_KEYS)
     gt_rank = np.arange(len(gt["name"])) - np.repeat(np.cumsum(n_gt) - n_gt, n_gt)
     compute_aos = len(dt["alpha"]) > 0 and not (dt["alpha"] == -10).any()
 
     # overlaps of every (detection, GT) pair in the same frame
     pd, pg = _frame_pairs(n_dt, n_gt)
-    dontcare = np.char.lower(gt["name"]) == "dontcare"
+    dontcare = gt["lname"] == "dontcare"
     overlaps = {"bbox": _box_iou_2d(dt["bbox"][pd], gt["bbox"][pg])}
     real = ~dontcare[pg]  # DontCare rows have no 3D box
     bev, iou3 = np.zeros(len(pd)), np.zeros(len(pd))
