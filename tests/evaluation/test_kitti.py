@@ -533,8 +533,8 @@ def ref_eval(gts, dts, cls, metric, min_overlap, difficulty):
 
 
 def random_scene(rng, n_frames):
-    """Frames mixing every rule: classes, difficulties near their limits, DontCare, duplicate and jittered
-    detections, low detections, wrong-class detections."""
+    """Frames mixing every rule: classes, difficulties near their limits, DontCare, overlapping GTs,
+    duplicate and jittered detections, low detections, wrong-class detections."""
     gts, dts = [], []
     for _ in range(n_frames):
         objs = []
@@ -546,6 +546,10 @@ def random_scene(rng, n_frames):
             ry = rng.uniform(-math.pi, math.pi)
             objs.append((name, [u, v, u + height * 1.5, v + height], loc, ry, rng.choice([0, 0, 1, 2, 3]),
                          rng.choice([0.0, 0.0, 0.1, 0.2, 0.4, 0.6])))
+        for o in list(objs):  # near-duplicates: detections then compete for several GTs
+            if rng.uniform() < 0.3:
+                objs.append((rng.choice(["Car", "Van"]), list(np.array(o[1]) + rng.normal(0, 3.0, 4)),
+                             list(np.array(o[2]) + rng.normal(0, 0.15, 3)), o[3], o[4], o[5]))
         gt = anno(objs)
         dc = gt["name"] == "DontCare"
         gt["dimensions"][dc], gt["location"][dc], gt["rotation_y"][dc] = -1.0, -1000.0, -10.0
