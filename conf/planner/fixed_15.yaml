@@ -1,0 +1,5 @@
+# The light-curtain device is a runtime argument: hydra.utils.instantiate(cfg.planner, device=device),
+# so that planner and simulator share ONE LightCurtainDevice object (no `device:` key here).
+# Frontoparallel curtain at planar depth 15 m.
+_target_: lc_active.planning.baselines.FixedDepthPlanner
+depth_m: 15.0

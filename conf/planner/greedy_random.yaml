@@ -1,0 +1,12 @@
+# The light-curtain device is a runtime argument: hydra.utils.instantiate(cfg.planner, device=device),
+# so that planner and simulator share ONE LightCurtainDevice object (no `device:` key here).
+# Greedy walk over the constraint graph, ties broken by: random.
+_target_: lc_active.planning.baselines.GreedyPlanner
+ties: random
+n_nodes: 80
+r_min: 3.0
+r_max: 70.4
+spacing: linear
+interpolation: nearest
+outside_map: 0.0
+utility_tol: 1.0e-6

@@ -1,0 +1,6 @@
+# The light-curtain device is a runtime argument: hydra.utils.instantiate(cfg.planner, device=device),
+# so that planner and simulator share ONE LightCurtainDevice object (no `device:` key here).
+# Frontoparallel curtain at a planar depth drawn from U[5, 60] m for every curtain.
+_target_: lc_active.planning.baselines.RandomFrontoparallelPlanner
+depth_min_m: 5.0
+depth_max_m: 60.0

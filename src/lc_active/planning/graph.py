@@ -1,0 +1,233 @@
+"""The light-curtain constraint graph and the interface shared by every curtain planner.
+
+Frame and units: camera frame (x right, z forward, metres); laser angles in radians (see
+``lc_active.sensors.device``). Camera rays are indexed ``t = 0..T-1`` left to right (image columns);
+each ray carries ``N`` candidate nodes at increasing range ``ranges[0] < ... < ranges[N-1]``.
+
+A curtain is one node per ray. Consecutive nodes ``(t, n) -> (t+1, m)`` form a feasible transition iff
+both lie inside the laser's field of view and ``|theta[t+1, m] - theta[t, n]| <= delta_theta_max``
+(the galvanometer's velocity limit, ``omega_max * Delta t``). Along one camera ray the laser angle is
+strictly monotone in range, so the feasible successors of a node are one contiguous interval of node
+indices ``[succ_lo, succ_hi]`` on the next ray; the graph stores them as a fixed-width window of ``W``
+slots per node. Monotonicity (and the resulting contiguity of the in-FOV nodes) is verified when the
+graph is built.
+
+Rays the laser cannot reach: with the VKITTI preset (camera 81.16 deg, laser FOV 80 deg, laser 3 m to the
+right) the 52 left-most camera rays have no node inside the laser's FOV at any range up to 70.4 m. Such
+rays are *skipped*: planners give them a NaN control point (the device's convention for "a ray the laser
+skips") and node index -1, and feasibility is judged on the illuminated rays only (``plan_feasibility``).
+The reachable rays must form one contiguous block ``ray_lo..ray_hi``; this is verified too.
+"""
+
+from __future__ import annotations
+
+import abc
+from dataclasses import dataclass
+
+import torch
+
+from lc_active.geometry.bev import BevGrid
+from lc_active.sensors.device import LightCurtainDevice
+
+__all__ = ["ConstraintGraph", "Plan", "Planner", "InfeasibleCurtainError", "node_ranges", "plan_feasibility"]
+
+# Widening (radians) of the searchsorted bounds before the exact |dtheta| test, so that rounding in
+# theta +- delta_theta_max can never drop a feasible successor from the window.
+_SEARCH_SLACK = 1e-12
+
+
+class InfeasibleCurtainError(ValueError):
+    """No curtain satisfies the device's limits through nodes of finite utility."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A batch of planned curtains.
+
+    Attributes:
+        node_indices: (B, T) long, the chosen node on every camera ray, -1 on skipped rays (graph-based
+            planners), or None.
+        profile: (B, T, 2) float64, camera-frame (x, z) control points in metres, exactly one per camera
+            ray, left to right (``LightCurtainDevice.profile_from_ranges`` layout); NaN on rays the laser
+            skips.
+        objective: (B,) summed node utility of the curtain (dtype of the utilities); NaN for planners that
+            do not work on the graph's node utilities.
+        feasible: (B,) bool, ``plan_feasibility(device, profile)``.
+    """
+
+    node_indices: torch.Tensor | None
+    profile: torch.Tensor
+    objective: torch.Tensor
+    feasible: torch.Tensor
+
+
+class Planner(abc.ABC):
+    """Common interface of all curtain planners."""
+
+    def __init__(self, device: LightCurtainDevice):
+        self.device = device
+
+    @abc.abstractmethod
+    def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None) -> Plan:
+        """Plan one curtain per map.
+
+        Args:
+            utilities_map: (B, nx, nz) bird's-eye utility (e.g. uncertainty) on ``grid``; any float dtype.
+                Computation happens on its torch device.
+            grid: the regular camera-xz grid of the map (cell (i, j) centred at (x0 + i dx, z0 + j dz)).
+            generator: randomness for stochastic planners (ignored by deterministic ones).
+        """
+
+    def _finish(self, node_indices, profile, objective) -> Plan:
+        return Plan(node_indices, profile, objective, plan_feasibility(self.device, profile))
+
+
+def plan_feasibility(device: LightCurtainDevice, profile: torch.Tensor) -> torch.Tensor:
+    """(B,) bool: can the device execute curtains (B, T, 2), skipping the rays whose control point is NaN?
+
+    From ``device.check_profile``: every illuminated (finite) control point lies on its ray inside the
+    laser's FOV, the velocity limit holds between consecutive illuminated rays, the acceleration limit (if
+    any) across three consecutive illuminated rays, and at least one ray is illuminated. Without skipped
+    rays this equals ``device.check_profile(profile).feasible``.
+    """
+    f = device.check_profile(profile)
+    lit = f.on_ray
+    points = (f.in_fov | ~lit).all(-1)
+    velocity = (f.velocity_ok | ~(lit[:, 1:] & lit[:, :-1])).all(-1)
+    accel = (f.acceleration_ok | ~(lit[:, 2:] & lit[:, 1:-1] & lit[:, :-2])).all(-1)
+    return points & velocity & accel & lit.any(-1)
+
+
+def node_ranges(n_nodes: int, r_min: float, r_max: float, spacing: str = "linear") -> torch.Tensor:
+    """Candidate ranges (N,) float64 in metres along every camera ray.
+
+    ``spacing="linear"``: uniform in range (paper: 80 nodes from 3.0 to 70.4 m, 0.853 m apart);
+    ``"inverse"``: uniform in 1/range (denser near the sensor, matching the triangulation error).
+    """
+    if n_nodes < 1 or not 0 < r_min <= r_max or (n_nodes > 1 and r_min == r_max):
+        raise ValueError(f"need n_nodes >= 1 and 0 < r_min < r_max, got {n_nodes}, {r_min}, {r_max}")
+    if spacing == "linear":
+        return torch.linspace(r_min, r_max, n_nodes, dtype=torch.float64)
+    if spacing == "inverse":
+        return 1.0 / torch.linspace(1.0 / r_min, 1.0 / r_max, n_nodes, dtype=torch.float64)
+    raise ValueError(f"spacing must be 'linear' or 'inverse', got {spacing!r}")
+
+
+@dataclass(frozen=True)
+class ConstraintGraph:
+    """Nodes and feasible transitions of the velocity-limited curtain graph (all tensors on one device).
+
+    Attributes:
+        ranges: (N,) float64 candidate ranges (m) along each camera ray.
+        nodes: (T, N, 2) float64 node positions (x, z) in the camera frame (m).
+        theta: (T, N) float64 laser angle of every node (rad).
+        in_fov: (T, N) bool, node inside the laser's FOV (a contiguous run of nodes on every ray).
+        succ_lo, succ_hi: (T-1, N) long, the feasible successors of node (t, n) are the nodes
+            ``succ_lo[t, n] .. succ_hi[t, n]`` (inclusive) of ray t+1; empty when ``succ_lo > succ_hi``.
+        succ_index: (T-1, W, N) long, window slot w of node (t, n): ``succ_lo + w`` if feasible, else N
+            (a padding index).
+        dtheta2: (T-1, W, N) float64, squared laser-angle change of each window edge (rad^2; 0 if padded).
+        delta_theta_max: the velocity limit per camera column (rad).
+        direction: +1 if the laser angle increases with range along every ray, -1 if it decreases.
+        ray_lo, ray_hi: first and last camera ray with a node inside the laser's FOV; the rays outside
+            this block are skipped.
+    """
+
+    ranges: torch.Tensor
+    nodes: torch.Tensor
+    theta: torch.Tensor
+    in_fov: torch.Tensor
+    succ_lo: torch.Tensor
+    succ_hi: torch.Tensor
+    succ_index: torch.Tensor
+    dtheta2: torch.Tensor
+    delta_theta_max: float
+    direction: int
+    ray_lo: int
+    ray_hi: int
+
+    @property
+    def num_rays(self) -> int:
+        return self.nodes.shape[0]
+
+    @property
+    def num_nodes(self) -> int:
+        return self.nodes.shape[1]
+
+    @property
+    def width(self) -> int:
+        """W, the number of window slots per node."""
+        return self.succ_index.shape[1]
+
+    @classmethod
+    def build(cls, device: LightCurtainDevice, ranges: torch.Tensor, torch_device=None) -> "ConstraintGraph":
+        """Build the graph for ``device`` with candidate ``ranges`` (N,) (m), on ``torch_device``.
+
+        Raises ``ValueError`` if the laser angle is not strictly monotone in range along every ray (in
+        one common direction) or the in-FOV nodes of a ray are not contiguous: the interval
+        representation of the transitions would be wrong for such a device.
+        """
+        ranges = ranges.to(torch_device, torch.float64)
+        if ranges.dim() != 1 or ranges.numel() < 1 or (ranges.diff() <= 0).any():
+            raise ValueError("ranges must be a non-empty, strictly increasing 1-D tensor")
+        T, N = device.num_rays, ranges.numel()
+        nodes = device.profile_from_ranges(ranges.unsqueeze(1).expand(N, T)).transpose(0, 1).contiguous()  # (T, N, 2)
+        theta = device.laser_angle(nodes)  # (T, N)
+        in_fov = device.in_laser_fov(theta)
+
+        direction = 1
+        if N > 1:
+            step = theta.diff(dim=1)
+            inc, dec = (step > 0).all(1), (step < 0).all(1)
+            if dec.all():
+                direction = -1
+            elif not inc.all():
+                majority = inc if inc.sum() >= dec.sum() else dec
+                raise ValueError(
+                    "the laser angle is not strictly monotone in range along every camera ray in one common "
+                    f"direction (first offending ray: {int((~majority).nonzero()[0])}); the interval graph "
+                    "needs a laser that lies off every camera ray"
+                )
+        count = in_fov.sum(1)
+        first = torch.where(count > 0, in_fov.to(torch.int8).argmax(1), torch.zeros_like(count))
+        idx = torch.arange(N, device=ranges.device)
+        contiguous = (in_fov == ((idx >= first[:, None]) & (idx < (first + count)[:, None]))).all()
+        if not contiguous:
+            raise ValueError("the in-FOV nodes of some camera ray are not contiguous; check the laser FOV")
+        reachable = (count > 0).nonzero().flatten()
+        if reachable.numel() == 0:
+            raise ValueError("no node of any camera ray lies inside the laser's FOV: check laser pose, FOV and ranges")
+        ray_lo, ray_hi = int(reachable[0]), int(reachable[-1])
+        if reachable.numel() != ray_hi - ray_lo + 1:
+            raise ValueError("the camera rays that reach the laser's FOV are not contiguous; check the device")
+
+        dmax = device.delta_theta_max
+        key = (direction * theta).contiguous()  # increasing along every ray
+        src = key[:-1]
+        lo = torch.searchsorted(key[1:].contiguous(), (src - dmax - _SEARCH_SLACK).contiguous(), side="left")
+        hi = torch.searchsorted(key[1:].contiguous(), (src + dmax + _SEARCH_SLACK).contiguous(), side="right") - 1
+        W = max(1, int((hi - lo + 1).max())) if T > 1 else 1
+        slot = torch.arange(W, device=ranges.device).view(1, W, 1)
+        cand = lo.unsqueeze(1) + slot  # (T-1, W, N)
+        cand_c = cand.clamp(max=N - 1)
+        theta_next = torch.gather(theta[1:].unsqueeze(1).expand(-1, W, -1), 2, cand_c)
+        fov_next = torch.gather(in_fov[1:].unsqueeze(1).expand(-1, W, -1), 2, cand_c)
+        dtheta = theta_next - theta[:-1].unsqueeze(1)
+        # Same rule as LightCurtainDevice.check_profile, without its 1e-9 rounding allowance.
+        valid = (cand < N) & fov_next & in_fov[:-1].unsqueeze(1) & (dtheta.abs() <= dmax)
+        n_valid = valid.sum(1)
+        first_valid = valid.to(torch.int8).argmax(1)
+        succ_lo = lo + first_valid
+        succ_hi = succ_lo + n_valid - 1
+        succ_index = torch.where(valid, cand, torch.full_like(cand, N))
+        dtheta2 = torch.where(valid, dtheta.square(), torch.zeros_like(dtheta))
+        return cls(ranges, nodes, theta, in_fov, succ_lo, succ_hi, succ_index, dtheta2, dmax, direction, ray_lo, ray_hi)
+
+    def block(self) -> "ConstraintGraph":
+        """The graph restricted to the reachable rays ``ray_lo..ray_hi`` (re-indexed from 0)."""
+        lo, hi = self.ray_lo, self.ray_hi
+        return ConstraintGraph(
+            self.ranges, self.nodes[lo : hi + 1], self.theta[lo : hi + 1], self.in_fov[lo : hi + 1],
+            self.succ_lo[lo:hi], self.succ_hi[lo:hi], self.succ_index[lo:hi], self.dtheta2[lo:hi],
+            self.delta_theta_max, self.direction, 0, hi - lo,
+        )
