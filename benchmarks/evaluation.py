@@ -3,7 +3,7 @@
 Usage: python benchmarks/evaluation.py [--frames 1165] [--steps 10] [--dets 20] [--seed 0]
 Builds synthetic frames (4-12 GT cars/vans per frame, projected with KITTI-like intrinsics) and, per
 curtain step, about ``--dets`` detections per frame (jittered GT boxes that tighten with the step, plus
-clutter), converted with ``detections_to_kitti_anno``. Prints the seconds for the conversion and for
+clutter), converted with ``detections_to_kitti_annos``. Prints the seconds for the conversion and for
 ``evaluate`` over all steps (the target is under 10 s for the defaults) and the moderate AP11 per step.
 """
 
@@ -15,7 +15,7 @@ import time
 import numpy as np
 import torch
 
-from lc_active.evaluation.kitti import detections_to_kitti_anno, evaluate, format_table, gt_to_kitti_anno
+from lc_active.evaluation.kitti import detections_to_kitti_annos, evaluate, format_table, gt_to_kitti_anno
 from lc_active.geometry.camera import PinholeCamera
 
 
@@ -67,7 +67,7 @@ def main() -> None:
     n_dets = sum(len(s) for step in raw for _, s in step)
 
     start = time.perf_counter()
-    dt_steps = [[detections_to_kitti_anno(d, s, camera) for d, s in step] for step in raw]
+    dt_steps = [detections_to_kitti_annos([d for d, _ in step], [s for _, s in step], camera) for step in raw]
     t_convert = time.perf_counter() - start
     start = time.perf_counter()
     results = {f"step {k}": evaluate(gt_annos, dt) for k, dt in enumerate(dt_steps)}
@@ -75,7 +75,7 @@ def main() -> None:
 
     print(f"{args.frames} frames x {args.steps} steps, {n_dets / (args.frames * args.steps):.1f} detections and "
           f"{sum(len(b) for b in gt_boxes) / args.frames:.1f} GT boxes per frame, 1 torch thread")
-    print(f"convert (detections_to_kitti_anno): {t_convert:6.2f} s")
+    print(f"convert (detections_to_kitti_annos): {t_convert:6.2f} s")
     print(f"evaluate (all {args.steps} steps):      {t_eval:6.2f} s  ({t_eval / args.steps:.2f} s per step; target < 10 s)")
     print(format_table(results))
 

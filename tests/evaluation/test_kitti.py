@@ -10,6 +10,7 @@ from shapely.geometry import Polygon
 
 from lc_active.evaluation.kitti import (
     detections_to_kitti_anno,
+    detections_to_kitti_annos,
     evaluate,
     format_table,
     gt_to_kitti_anno,
@@ -338,6 +339,22 @@ def test_converters_round_trip_and_alpha():
     np.testing.assert_allclose(dt["bbox"], gt["bbox"], atol=1e-3)
     res = evaluate([gt] * 50, [dt] * 50)
     assert all(v == pytest.approx(100.0) for v in res.values())
+
+
+def test_batched_conversion_equals_per_frame():
+    g = torch.Generator().manual_seed(0)
+    frames = [torch.rand(n, 7, generator=g) * torch.tensor([60, 40, 2, 4, 2, 2, 6]) - torch.tensor([5, 20, 1, 0, 0, 0, 3])
+              for n in (5, 0, 8)]
+    scores = [torch.rand(len(b), generator=g) for b in frames]
+    batched = detections_to_kitti_annos(frames, scores, CAM)
+    assert [len(a["name"]) for a in batched][1] == 0
+    for a, b, sc in zip(batched, frames, scores):
+        single = detections_to_kitti_anno(b, sc, CAM)
+        assert a.keys() == single.keys()
+        for k in a:
+            np.testing.assert_array_equal(a[k], single[k])
+    with pytest.raises(ValueError, match="3 frames but scores for 2"):
+        detections_to_kitti_annos(frames, scores[:2], CAM)
 
 
 def test_converter_bad_input():

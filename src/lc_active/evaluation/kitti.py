@@ -74,6 +74,7 @@ __all__ = [
     "evaluate",
     "format_table",
     "detections_to_kitti_anno",
+    "detections_to_kitti_annos",
     "gt_to_kitti_anno",
     "project_boxes_to_image",
 ]
@@ -243,7 +244,7 @@ def _ap(curve: np.ndarray) -> tuple[float, float]:
     return float(p[0::4].sum() / 11 * 100), float(p[1:].sum() / 40 * 100)
 
 
-def _eval_metric(ov, pd, pg, gt, dt, gt_rank, dc_hit, thr, difficulty, cls, compute_aos):
+def _eval_metric(ov, pd, pg, gt, dt, gt_frame, dc_hit, thr, difficulty, cls, compute_aos):
     """AP11, AP_R40 (and AOS versions) of one class, metric, IoU threshold and difficulty."""
     names_gt, names_dt = gt["lname"], dt["lname"]
     h_gt = gt["bbox"][:, 3] - gt["bbox"][:, 1]
@@ -264,10 +265,13 @@ def _eval_metric(ov, pd, pg, gt, dt, gt_rank, dc_hit, thr, difficulty, cls, comp
     ug, cg = np.unique(pg[c], return_inverse=True)
     cov = ov[c]
     # A GT sharing no candidate detection with another GT can be matched in the first round; the others
-    # follow in rounds by their index within the frame, which is the reference's sequential order.
+    # follow one per frame per round in label order, the reference's sequential order.
     shared = np.bincount(cd, minlength=len(ud))[cd] > 1
     alone = np.bincount(cg, weights=shared, minlength=len(ug)) == 0
-    rank = np.where(alone, 0, 1 + gt_rank[ug])[cg]
+    frames = gt_frame[ug[~alone]]  # ascending, as ug is
+    rank = np.zeros(len(ug), dtype=np.int64)
+    rank[~alone] = 1 + np.arange(len(frames)) - np.searchsorted(frames, frames, side="left")
+    rank = rank[cg]
     order = np.lexsort((cd, cg, rank))
     cd, cg, cov, rank = cd[order], cg[order], cov[order], rank[order]
     score, dign, gign = dt["score"], ign_dt[ud], ign_gt[ug]
@@ -334,7 +338,7 @@ def evaluate(
     for cls in classes:
         if cls.lower() not in IOU_SETTINGS:
             raise ValueError(f"unknown class {cls!r}: the KITTI protocol defines {sorted(IOU_SETTINGS)}")
-    gt_rank = np.arange(len(gt["name"])) - np.repeat(np.cumsum(n_gt) - n_gt, n_gt)
+    gt_frame = np.repeat(np.arange(len(n_gt)), n_gt)
     compute_aos = len(dt["alpha"]) > 0 and not (dt["alpha"] == -10).any()
 
     # overlaps of every (detection, GT) pair in the same frame
@@ -348,7 +352,12 @@ def evaluate(
         bev[real], iou3[real] = b.numpy(), t.numpy()
     overlaps["bev"], overlaps["3d"] = bev, iou3
     dc_pair = dontcare[pg]
-    dc_ov = _box_iou_2d(dt["bbox"][pd[dc_pair]], gt["bbox"][pg[dc_pair]], over_first=True)
+    dc_det, dc_ov = pd[dc_pair], _box_iou_2d(dt["bbox"][pd[dc_pair]], gt["bbox"][pg[dc_pair]], over_first=True)
+    # only pairs above the lowest IoU threshold can ever match
+    lowest = min(t for cls in classes for setting in IOU_SETTINGS[cls.lower()] for t in setting)
+    keep = (overlaps["bbox"] > lowest) | (bev > lowest) | (iou3 > lowest)
+    pd, pg = pd[keep], pg[keep]
+    overlaps = {k: v[keep] for k, v in overlaps.items()}
 
     results: dict[str, float] = {}
     for cls_name in classes:
@@ -359,10 +368,10 @@ def evaluate(
                 dc_hit = None
                 if metric == "bbox":
                     dc_hit = np.zeros(len(dt["score"]), bool)
-                    dc_hit[pd[dc_pair][dc_ov > thr]] = True
+                    dc_hit[dc_det[dc_ov > thr]] = True
                 for d, diff in enumerate(DIFFICULTIES):
                     (r11, r40), aos = _eval_metric(
-                        overlaps[metric], pd, pg, gt, dt, gt_rank, dc_hit, thr, d, cls,
+                        overlaps[metric], pd, pg, gt, dt, gt_frame, dc_hit, thr, d, cls,
                         compute_aos and metric == "bbox",
                     )
                     results[f"{prefix}{metric}/{diff}/iou{thr:g}/R11"] = r11
@@ -468,36 +477,54 @@ def _check_ego(boxes, what: str) -> None:
         raise ValueError(f"{what} has negative sizes l, w or h")
 
 
-def detections_to_kitti_anno(
-    boxes: torch.Tensor, scores: torch.Tensor, camera: PinholeCamera, name: str = "Car"
-) -> dict[str, np.ndarray]:
-    """Detector output of one frame -> KITTI detection annotation dict (see the module docstring).
+def detections_to_kitti_annos(
+    boxes: Sequence[torch.Tensor], scores: Sequence[torch.Tensor], camera: PinholeCamera, name: str = "Car"
+) -> list[dict[str, np.ndarray]]:
+    """Detector output of many frames -> KITTI detection annotation dicts, converted in one batch.
 
     2D boxes are projected from the 3D boxes and clipped to the image (:func:`project_boxes_to_image`);
     detections entirely behind the camera or outside the image are dropped (as the reference pipeline
     does); alpha is computed from the position and heading; truncated = occluded = 0.
 
     Args:
-        boxes: (D, 7) ego boxes ``(x, y, z, l, w, h, yaw)``, metres, radians, any device.
-        scores: (D,) confidences, any order.
-        camera: the camera whose image defines the 2D boxes.
+        boxes: per frame, (D_f, 7) ego boxes ``(x, y, z, l, w, h, yaw)``, metres, radians, any device.
+        scores: per frame, (D_f,) confidences, any order.
+        camera: the camera whose image defines the 2D boxes (the same for all frames).
         name: class name of all detections.
     Returns:
-        Dict of numpy arrays with the kept detections, in their input order.
+        One dict of numpy arrays per frame with the kept detections, in their input order.
     """
-    _check_ego(boxes, "boxes")
-    if not isinstance(scores, torch.Tensor) or scores.shape != (boxes.shape[0],):
-        shape = tuple(scores.shape) if isinstance(scores, torch.Tensor) else type(scores).__name__
-        raise ValueError(f"scores must be a torch.Tensor ({boxes.shape[0]},), one per box, got {shape}")
-    if not bool(torch.isfinite(scores).all()):
+    if len(boxes) != len(scores):
+        raise ValueError(f"got boxes for {len(boxes)} frames but scores for {len(scores)}; pass one of each per frame")
+    for f, (b, sc) in enumerate(zip(boxes, scores)):
+        _check_ego(b, f"boxes[{f}]")
+        if not isinstance(sc, torch.Tensor) or sc.shape != (b.shape[0],):
+            shape = tuple(sc.shape) if isinstance(sc, torch.Tensor) else type(sc).__name__
+            raise ValueError(f"scores[{f}] must be a torch.Tensor ({b.shape[0]},), one per box, got {shape}")
+    counts = [b.shape[0] for b in boxes]
+    all_boxes = torch.cat([torch.zeros(0, 7, dtype=torch.float64), *(b.detach().cpu().double() for b in boxes)])
+    all_scores = torch.cat([torch.zeros(0, dtype=torch.float64), *(sc.detach().cpu().double() for sc in scores)])
+    if not bool(torch.isfinite(all_scores).all()):
         raise ValueError("scores contain NaN or infinite values")
-    bbox, visible = project_boxes_to_image(boxes, camera)
-    keep = torch.from_numpy(visible)
-    kept = boxes.detach().cpu()[keep]
-    anno = {"name": np.full(len(kept), name), "truncated": np.zeros(len(kept)), "occluded": np.zeros(len(kept)),
-            "bbox": bbox[visible], **_kitti_fields(kept)}
-    anno["score"] = scores.detach().double().cpu()[keep].numpy()
-    return anno
+    bbox, visible = project_boxes_to_image(all_boxes, camera)
+    fields = _kitti_fields(all_boxes)
+    fields.update(bbox=bbox, score=all_scores.numpy())
+    annos, start = [], 0
+    for n in counts:
+        keep = np.flatnonzero(visible[start : start + n]) + start
+        anno = {"name": np.full(len(keep), name), "truncated": np.zeros(len(keep)), "occluded": np.zeros(len(keep))}
+        anno.update({k: v[keep] for k, v in fields.items()})
+        annos.append(anno)
+        start += n
+    return annos
+
+
+def detections_to_kitti_anno(
+    boxes: torch.Tensor, scores: torch.Tensor, camera: PinholeCamera, name: str = "Car"
+) -> dict[str, np.ndarray]:
+    """Detector output of one frame, boxes (D, 7) and scores (D,), -> its KITTI detection annotation dict;
+    see :func:`detections_to_kitti_annos` (faster for many frames)."""
+    return detections_to_kitti_annos([boxes], [scores], camera, name)[0]
 
 
 def gt_to_kitti_anno(
