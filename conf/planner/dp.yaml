@@ -1,6 +1,8 @@
-# The light-curtain device is a runtime argument: hydra.utils.instantiate(cfg.planner, device=device),
-# so that planner and simulator share ONE LightCurtainDevice object (no `device:` key here).
+# The light-curtain device is a runtime argument, so that planner and simulator share ONE
+# LightCurtainDevice object (no `device:` key here): planner = hydra.utils.instantiate(cfg.planner)(device=device).
+# (_partial_: passing the device to instantiate() itself would give the planner a DictConfig copy of it.)
 # Exact velocity-limited DP with the hierarchical smoothness tie-break (paper §4.4 + appendix).
+_partial_: true
 _target_: lc_active.planning.dp.DPPlanner
 n_nodes: 80          # paper: 80 nodes per camera ray
 r_min: 3.0           # m

@@ -1,5 +1,7 @@
-# The light-curtain device is a runtime argument: hydra.utils.instantiate(cfg.planner, device=device),
-# so that planner and simulator share ONE LightCurtainDevice object (no `device:` key here).
+# The light-curtain device is a runtime argument, so that planner and simulator share ONE
+# LightCurtainDevice object (no `device:` key here): planner = hydra.utils.instantiate(cfg.planner)(device=device).
+# (_partial_: passing the device to instantiate() itself would give the planner a DictConfig copy of it.)
 # Frontoparallel curtain at the depth row of maximal FOV-masked summed uncertainty, at least 5 m.
+_partial_: true
 _target_: lc_active.planning.baselines.FrontoparallelUncertaintyPlanner
 min_depth_m: 5.0

@@ -1,6 +1,8 @@
-# The light-curtain device is a runtime argument: hydra.utils.instantiate(cfg.planner, device=device),
-# so that planner and simulator share ONE LightCurtainDevice object (no `device:` key here).
+# The light-curtain device is a runtime argument, so that planner and simulator share ONE
+# LightCurtainDevice object (no `device:` key here): planner = hydra.utils.instantiate(cfg.planner)(device=device).
+# (_partial_: passing the device to instantiate() itself would give the planner a DictConfig copy of it.)
 # Greedy walk over the constraint graph, ties broken by: minvel.
+_partial_: true
 _target_: lc_active.planning.baselines.GreedyPlanner
 ties: minvel
 n_nodes: 80
