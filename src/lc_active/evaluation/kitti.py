@@ -26,6 +26,9 @@ Protocol, per class and difficulty (easy / moderate / hard):
 * Precision is interpolated (maximum over higher recalls) at the 41 sample points (0 beyond the last
   threshold). **AP11** averages points 0, 4, ..., 40 (the old KITTI metric and the paper's tables);
   **AP_R40** averages points 1, ..., 40. Values are in percent.
+* As in the reference, the sample points are indexed by threshold count: at most one threshold per
+  1/40 of recall, but one per TP when there are fewer than 40 counted GTs, so with N < 40 counted GTs
+  even perfect detections score about N / 40 (12 GTs: AP_R40 = 27.5). Evaluate on >= 40 objects.
 * Two IoU settings ``(bbox, bev, 3d)``: Car (0.7, 0.7, 0.7) and (0.7, 0.5, 0.5); Pedestrian and Cyclist
   (0.5, 0.5, 0.5) and (0.5, 0.25, 0.25). AOS is computed with the 2D-box matching.
 
@@ -328,6 +331,7 @@ def evaluate(
         (``aos`` at the 2D-box thresholds; only when no detection has alpha = -10). With more than one
         class, every key is prefixed with ``"{Class}/"``.
     """
+    classes = (classes,) if isinstance(classes, str) else tuple(classes)
     gt, n_gt = _flatten(gt_annos, "gt", _GT_KEYS)
     dt, n_dt = _flatten(dt_annos, "dt", _DT_KEYS)
     if len(n_gt) != len(n_dt):
