@@ -76,7 +76,8 @@ def main() -> None:
     print(f"{args.frames} frames x {args.steps} steps, {n_dets / (args.frames * args.steps):.1f} detections and "
           f"{sum(len(b) for b in gt_boxes) / args.frames:.1f} GT boxes per frame, 1 torch thread")
     print(f"convert (detections_to_kitti_annos): {t_convert:6.2f} s")
-    print(f"evaluate (all {args.steps} steps):      {t_eval:6.2f} s  ({t_eval / args.steps:.2f} s per step; target < 10 s)")
+    per_step = t_eval / args.steps
+    print(f"evaluate (all {args.steps} steps):      {t_eval:6.2f} s  ({per_step:.2f} s per step; target < 10 s)")
     print(format_table(results))
 
 

@@ -343,8 +343,8 @@ def test_converters_round_trip_and_alpha():
 
 def test_batched_conversion_equals_per_frame():
     g = torch.Generator().manual_seed(0)
-    frames = [torch.rand(n, 7, generator=g) * torch.tensor([60, 40, 2, 4, 2, 2, 6]) - torch.tensor([5, 20, 1, 0, 0, 0, 3])
-              for n in (5, 0, 8)]
+    scale, shift = torch.tensor([60, 40, 2, 4, 2, 2, 6]), torch.tensor([5, 20, 1, 0, 0, 0, 3])
+    frames = [torch.rand(n, 7, generator=g) * scale - shift for n in (5, 0, 8)]
     scores = [torch.rand(len(b), generator=g) for b in frames]
     batched = detections_to_kitti_annos(frames, scores, CAM)
     assert [len(a["name"]) for a in batched][1] == 0
