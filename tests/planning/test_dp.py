@@ -19,10 +19,15 @@ def _path_stats(planner, plan, utilities, b):
     return float(uq[rays, nodes].sum()), float(block.theta[rays, nodes].diff().square().sum())
 
 
+def _levels(planner):
+    """R, the smoothness levels per transition of the planner's DP tables."""
+    return planner.tables().levels if isinstance(planner, DPPlanner) else planner.pair_graph()[1].levels
+
+
 def _smooth_tol(planner):
     """The DP's smoothness rounding: (L - 1) transitions, each rounded to delta_theta_max^2 / R."""
     L = planner.block().num_rays
-    return L * planner.device.delta_theta_max**2 / planner.levels + 1e-15
+    return L * planner.device.delta_theta_max**2 / _levels(planner) + 1e-15
 
 
 def _check_against_brute_force(planner, utilities, reference):

@@ -31,7 +31,7 @@ def test_windows_are_exactly_the_feasible_successors(tiny, seed):
 
 def test_vkitti_graph(vkitti_device):
     g = ConstraintGraph.build(vkitti_device, node_ranges(80, 3.0, 70.4))
-    assert g.nodes.shape == (1242, 80, 2) and g.width == 16 and g.direction == 1
+    assert g.nodes.shape == (1242, 80, 2) and g.width == 15 and g.direction == 1  # at most 15 feasible successors
     # 52 left-most rays never meet the 80 deg laser wedge of a laser 3 m to the right
     assert (g.ray_lo, g.ray_hi) == (52, 1241)
     assert math.degrees(g.delta_theta_max) == pytest.approx(0.21)

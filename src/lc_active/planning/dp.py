@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import torch
 
 from lc_active.geometry.bev import BevGrid
-from lc_active.planning.graph import ConstraintGraph, InfeasibleCurtainError, Plan, Planner, node_ranges
+from lc_active.planning.graph import ConstraintGraph, InfeasibleCurtainError, Plan, Planner, _first_and_count, node_ranges
 from lc_active.planning.utilities import INTERPOLATIONS, NodeLookup, node_lookup, node_utilities
 from lc_active.sensors.device import LightCurtainDevice
 
@@ -57,46 +57,103 @@ def quantise_utilities(utilities: torch.Tensor, utility_tol: float) -> torch.Ten
     return torch.where(finite, torch.round(u / q.view(-1, 1, 1)), u)
 
 
-def _smoothness_levels(num_rays: int, utility_tol: float) -> int:
-    """R, the number of smoothness levels per transition that keeps the lexicographic key exact."""
-    if num_rays < 2:
+def _smoothness_levels(num_layers: int, utility_tol: float, code_base: int) -> int:
+    """R, the smoothness levels per transition that keep ``K * code_base`` an exact float64 integer."""
+    if num_layers < 2:
         return 1
-    max_jq = num_rays * (round(1 / utility_tol) + 1)  # |sum of rounded utilities| bound
-    levels = math.floor((_EXACT_INT / max_jq - 1) / (num_rays - 1))
+    max_jq = num_layers * (round(1 / utility_tol) + 1)  # |sum of rounded utilities| bound
+    levels = math.floor((_EXACT_INT / code_base / max_jq - 1) / (num_layers - 1))
     if levels < 1:
         raise ValueError(
-            f"utility_tol={utility_tol} is too fine for {num_rays} rays: the lexicographic key would not be an "
+            f"utility_tol={utility_tol} is too fine for {num_layers} rays: the lexicographic key would not be an "
             "exact float64 integer; use a larger utility_tol"
         )
     return min(levels, _MAX_LEVELS)
 
 
-def _trace(k0: torch.Tensor, arg: torch.Tensor, window: torch.Tensor) -> torch.Tensor:
-    """Follow the stored arg-max slots forward from the best first-layer state.
+@dataclass(frozen=True)
+class _Tables:
+    """Static inputs of the lexicographic DP over L layers of S states (built once per graph).
+
+    Attributes:
+        index: (L-1, W*S) long, flattened window: state of layer l+1 in slot w of state s (pad S).
+        cost: (L-1, W*S, 1) float64, integer transition cost minus the slot code ``(W-1-w) / P``.
+        last_slot: (L-1, S, 1) float64, ``first successor + W - 1`` of every state.
+        width, code_base: W and P (the power of two >= W that scales the slot code).
+        levels: R, smoothness levels per transition; scale = R (L - 1) + 1.
+    """
+
+    index: torch.Tensor
+    cost: torch.Tensor
+    last_slot: torch.Tensor
+    width: int
+    code_base: int
+    levels: int
+
+    @property
+    def scale(self) -> int:
+        return self.levels * self.index.shape[0] + 1
+
+
+def _tables(window: torch.Tensor, first: torch.Tensor, dtheta2: torch.Tensor | None, dtheta_max: float, utility_tol: float) -> _Tables:
+    """Build ``_Tables`` from a compact window (L-1, W, S) (slot w = first + w or pad), its first
+    successors (L-1, S) and, if the transitions carry the smoothness cost, their dtheta^2 (L-1, W, S)."""
+    L1, W, S = window.shape
+    code_base = 1 << max(0, (W - 1).bit_length())
+    levels = _smoothness_levels(L1 + 1, utility_tol, code_base)
+    slot = torch.arange(W, device=window.device, dtype=torch.float64).view(1, W, 1)
+    cost = -(W - 1 - slot) / code_base
+    if dtheta2 is not None:
+        cost = cost + torch.round(dtheta2 * (levels / dtheta_max**2))
+    cost = cost.expand(L1, W, S).reshape(L1, W * S, 1).contiguous()
+    last_slot = (first + (W - 1)).to(torch.float64).unsqueeze(-1)
+    return _Tables(window.reshape(L1, W * S), cost, last_slot, W, code_base, levels)
+
+
+def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
+    """Maximise the lexicographic key over a layered graph (backward pass, then forward trace).
+
+    ``K_l(s) = reward(l)[s] + max_w (K_{l+1}(window[l, w, s]) - cost[l, w, s])``. The slot code in
+    ``cost`` is a fraction ``(W-1-w)/P`` (exact, P a power of two) below the integer key, so one amax
+    yields both the best key (its floor) and the arg-max slot (its fraction; lowest slot on equal keys).
 
     Args:
-        k0: (S, B) keys of the first layer's states.
-        arg: (L-1, S, B) long, best window slot of every state of layers 0..L-2.
-        window: (L-1, W, S) long, state index in layer l+1 of every window slot.
+        tables: static inputs; reward: callable l -> (S, B) float64 integer keys (-inf forbidden).
+        batch: B.
     Returns:
         (B, L) long, the chosen state of every layer.
     Raises:
-        InfeasibleCurtainError if some map has no finite-key start state.
+        InfeasibleCurtainError where a map has no finite-key path.
     """
-    top, start = k0.max(0)
+    L1, S = tables.last_slot.shape[:2]
+    dev = tables.index.device
+    keys = torch.full((S + 1, batch), float("-inf"), dtype=torch.float64, device=dev)  # row S: pad
+    keys[:S] = reward(L1)
+    succ = torch.empty(L1, S, batch, dtype=torch.float32, device=dev)  # chosen successor (exact < 2^24)
+    best = torch.empty(S, batch, dtype=torch.float64, device=dev)
+    code = torch.empty_like(best)
+    W = tables.width
+    for l in range(L1 - 1, -1, -1):
+        cand = torch.index_select(keys, 0, tables.index[l])  # (W*S, B)
+        cand.sub_(tables.cost[l])
+        torch.amax(cand.view(W, S, batch), 0, out=best)
+        torch.floor(best, out=keys[:S])
+        torch.sub(best, keys[:S], out=code)
+        torch.sub(tables.last_slot[l], code, alpha=tables.code_base, out=succ[l])
+        keys[:S].add_(reward(l))
+    top, start = keys[:S].max(0)
     dead = top == float("-inf")
     if dead.any():
         raise InfeasibleCurtainError(
             f"no curtain satisfies the device's limits through nodes of finite utility for map(s) "
             f"{dead.nonzero().flatten().tolist()} (nodes outside the laser FOV or with utility -inf are forbidden)"
         )
-    L, B = arg.shape[0] + 1, k0.shape[1]
-    succ = torch.gather(window.unsqueeze(-1).expand(-1, -1, -1, B), 1, arg.unsqueeze(1)).squeeze(1)  # (L-1, S, B)
-    path = torch.empty(L, 1, B, dtype=torch.long, device=k0.device)
+    nxt = succ.long()  # states with -inf keys hold garbage; the trace never visits them
+    path = torch.empty(L1 + 1, 1, batch, dtype=torch.long, device=dev)
     path[0, 0] = start
-    for t in range(L - 1):
-        torch.gather(succ[t], 0, path[t], out=path[t + 1])
-    return path.view(L, B).T
+    for l in range(L1):
+        torch.gather(nxt[l], 0, path[l], out=path[l + 1])
+    return path.view(L1 + 1, batch).T
 
 
 class GraphPlanner(Planner):
@@ -131,7 +188,6 @@ class GraphPlanner(Planner):
         self.interpolation = interpolation
         self.outside_map = float(outside_map)
         self.utility_tol = float(utility_tol)
-        self.levels = _smoothness_levels(device.num_rays, self.utility_tol)
         self._graphs: dict[torch.device, ConstraintGraph] = {}
         self._blocks: dict[torch.device, ConstraintGraph] = {}
         self._lookups: dict[tuple[BevGrid, torch.device], NodeLookup] = {}
@@ -172,16 +228,11 @@ class GraphPlanner(Planner):
             raise ValueError(f"node utilities must be (B, {graph.num_rays}, {graph.num_nodes}), got {tuple(utilities.shape)}")
         return self.block(utilities.device), utilities[:, graph.ray_lo : graph.ray_hi + 1]
 
-    def _rewards(self, utilities: torch.Tensor, graph: ConstraintGraph) -> torch.Tensor:
-        """(T, N + 1, B) float64 node keys ``Uq * SCALE`` (-inf if forbidden); row N is a -inf pad."""
+    def _rewards(self, utilities: torch.Tensor, graph: ConstraintGraph, scale: int) -> torch.Tensor:
+        """(T, N + 1, B) float64 node keys ``Uq * scale`` (-inf if forbidden); row N is a -inf pad."""
         uq = quantise_utilities(utilities, self.utility_tol).masked_fill(~graph.in_fov, float("-inf"))
-        scale = self.levels * (graph.num_rays - 1) + 1
         pad = torch.full_like(uq[:, :, :1], float("-inf"))
         return (torch.cat((uq, pad), 2) * scale).permute(1, 2, 0).contiguous()
-
-    def _edge_cost(self, dtheta2: torch.Tensor) -> torch.Tensor:
-        """Squared laser-angle changes (rad^2) -> integer smoothness costs in [0, R] (float64)."""
-        return torch.round(dtheta2 * (self.levels / self.device.delta_theta_max**2))
 
     def _plan_from_nodes(self, nodes: torch.Tensor, utilities: torch.Tensor) -> Plan:
         """Plan record for the chosen nodes (B, L) long of the reachable rays; utilities (B, T, N)."""
@@ -204,40 +255,44 @@ class DPPlanner(GraphPlanner):
     feasible curtain.
     """
 
+    def __init__(self, device: LightCurtainDevice, **kwargs):
+        super().__init__(device, **kwargs)
+        self._dp_tables: dict[torch.device, _Tables] = {}
+
+    def tables(self, torch_device=None) -> _Tables:
+        """The DP's static tables on ``torch_device`` (built on first use, then cached)."""
+        g = self.block(torch_device)
+        key = g.nodes.device
+        if key not in self._dp_tables:
+            self._dp_tables[key] = _tables(g.succ_index, g.succ_lo, g.dtheta2, g.delta_theta_max, self.utility_tol)
+        return self._dp_tables[key]
+
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
-        rewards = self._rewards(u, graph)  # (T, N+1, B)
-        T, N, W, B = graph.num_rays, graph.num_nodes, graph.width, utilities.shape[0]
-        window = graph.succ_index  # (T-1, W, N), pad index N
-        flat = window.flatten(1)
-        cost = self._edge_cost(graph.dtheta2).flatten(1).unsqueeze(-1)  # (T-1, W*N, 1)
-        keys = rewards[T - 1].clone()  # (N+1, B): keys of ray t+1 (+ pad row)
-        arg = torch.empty(T - 1, N, B, dtype=torch.long, device=utilities.device)
-        best = torch.empty(N, B, dtype=torch.float64, device=utilities.device)
-        for t in range(T - 2, -1, -1):
-            cand = torch.index_select(keys, 0, flat[t])  # (W*N, B)
-            cand.sub_(cost[t])
-            torch.max(cand.view(W, N, B), 0, out=(best, arg[t]))
-            torch.add(best, rewards[t, :N], out=keys[:N])
-        nodes = _trace(keys[:N], arg, window)
+        tables = self.tables(utilities.device)
+        rewards = self._rewards(u, graph, tables.scale)  # (L, N+1, B)
+        N = graph.num_nodes
+        nodes = _lex_dp(tables, lambda l: rewards[l, :N], utilities.shape[0])
         return self._plan_from_nodes(nodes, utilities)
 
 
 @dataclass(frozen=True)
 class _PairGraph:
-    """Second-order graph: states are feasible transitions (a on ray t, b on ray t+1), layers t = 0..T-2.
+    """Second-order graph: states are feasible transitions (a on ray l, b on ray l+1), layers l = 0..L-2.
 
     Attributes:
-        src, dst: (T-1, S) long, nodes a and b of each state (N for padding states).
-        cost: (T-1, S, 1) float64 integer smoothness cost of the transition a -> b.
-        window: (T-2, W2, S) long, successor states (b, c) in layer t+1 satisfying the velocity and
-            acceleration limits, padding index S.
+        src, dst: (L-1, S) long, nodes a and b of each state (N for padding states).
+        dtheta2: (L-1, S, 1) float64, squared laser-angle change of the transition a -> b (rad^2).
+        window: (L-2, W2, S) long, successor states (b, c) in layer l+1 satisfying the velocity and the
+            acceleration limit, compact (slot w = first + w), padding index S.
+        first: (L-2, S) long, the first successor state.
     """
 
     src: torch.Tensor
     dst: torch.Tensor
-    cost: torch.Tensor
+    dtheta2: torch.Tensor
     window: torch.Tensor
+    first: torch.Tensor
 
 
 class AccelDPPlanner(GraphPlanner):
@@ -246,7 +301,7 @@ class AccelDPPlanner(GraphPlanner):
     The acceleration limit is ``|theta_{t+1} - 2 theta_t + theta_{t-1}| <= device.delta2_theta_max``
     (``alpha_max * Delta t^2``); the device must define it. The DP runs over pairs of consecutive nodes,
     whose successors again form contiguous windows (theta is monotone along rays). Same objective,
-    tolerances and arguments as ``DPPlanner``; needs T >= 3 camera rays.
+    tolerances and arguments as ``DPPlanner``; needs at least 3 rays that reach the laser's FOV.
     """
 
     def __init__(self, device: LightCurtainDevice, **kwargs):
@@ -256,14 +311,17 @@ class AccelDPPlanner(GraphPlanner):
                 "the paper's galvo: 5e7 deg/s^2); use DPPlanner otherwise"
             )
         super().__init__(device, **kwargs)
-        self._pairs: dict[torch.device, _PairGraph] = {}
+        self._pairs: dict[torch.device, tuple[_PairGraph, _Tables, torch.Tensor]] = {}
 
-    def pair_graph(self, torch_device=None) -> _PairGraph:
-        """The second-order graph on ``torch_device`` (built on first use, then cached)."""
+    def pair_graph(self, torch_device=None) -> tuple[_PairGraph, _Tables, torch.Tensor]:
+        """(pair graph, DP tables, integer smoothness cost (L-1, S, 1) of every state), cached per device."""
         g = self.block(torch_device)
         key = g.nodes.device
         if key not in self._pairs:
-            self._pairs[key] = self._build_pairs(g)
+            pg = self._build_pairs(g)
+            tables = _tables(pg.window, pg.first, None, g.delta_theta_max, self.utility_tol)
+            own = torch.round(pg.dtheta2 * (tables.levels / g.delta_theta_max**2))
+            self._pairs[key] = (pg, tables, own)
         return self._pairs[key]
 
     def _build_pairs(self, g: ConstraintGraph) -> _PairGraph:
@@ -299,34 +357,28 @@ class AccelDPPlanner(GraphPlanner):
         v_lo = torch.gather(g.succ_lo[1:], 1, b_safe)
         v_hi = torch.gather(g.succ_hi[1:], 1, b_safe)
         start = torch.maximum(c_lo, v_lo)
-        stop = torch.minimum(c_hi, v_hi)
-        W2 = max(1, int((stop - start + 1).max()))
-        c = start.unsqueeze(1) + torch.arange(W2, device=dev).view(1, W2, 1)  # (T-2, W2, S)
-        c_safe = c.clamp(0, N - 1)
-        tc = torch.gather(g.theta[2:].unsqueeze(1).expand(-1, W2, -1), 2, c_safe)
+        span = max(1, int((torch.minimum(c_hi, v_hi) - start + 1).max()))
+        c = start.unsqueeze(1) + torch.arange(span, device=dev).view(1, span, 1)  # (T-2, span, S)
+        tc = torch.gather(g.theta[2:].unsqueeze(1).expand(-1, span, -1), 2, c.clamp(0, N - 1))
         accel_ok = ((tc - tb.unsqueeze(1)) - step.unsqueeze(1)).abs() <= d2max
         valid = (dst[:-1] < N).unsqueeze(1) & (c <= v_hi.unsqueeze(1)) & accel_ok
-        nxt = torch.gather(offset[1:], 1, b_safe).unsqueeze(1) + (c - v_lo.unsqueeze(1))
-        window = torch.where(valid, nxt, torch.full_like(nxt, S))
-        return _PairGraph(src, dst, self._edge_cost(d2).unsqueeze(-1), window)
+        first_slot, n_valid = _first_and_count(valid)
+        first = torch.gather(offset[1:], 1, b_safe) + (start + first_slot - v_lo)  # state id of the first successor
+        W2 = max(1, int(n_valid.max()))
+        slot = torch.arange(W2, device=dev).view(1, W2, 1)
+        window = torch.where(slot < n_valid.unsqueeze(1), first.unsqueeze(1) + slot, torch.full_like(slot, S).expand(T - 2, W2, S))
+        return _PairGraph(src, dst, d2.unsqueeze(-1), window, first)
 
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
-        pg = self.pair_graph(utilities.device)
-        rewards = self._rewards(u, graph)  # (T, N+1, B)
-        T, B = graph.num_rays, utilities.shape[0]
-        S, W2 = pg.src.shape[1], pg.window.shape[1]
-        flat = pg.window.flatten(1)  # (T-2, W2*S)
-        keys = torch.full((S + 1, B), float("-inf"), dtype=torch.float64, device=utilities.device)
-        last = T - 2
-        keys[:S] = torch.index_select(rewards[last], 0, pg.src[last]) + torch.index_select(rewards[T - 1], 0, pg.dst[last]) - pg.cost[last]
-        arg = torch.empty(T - 2, S, B, dtype=torch.long, device=utilities.device)
-        best = torch.empty(S, B, dtype=torch.float64, device=utilities.device)
-        for t in range(T - 3, -1, -1):
-            cand = torch.index_select(keys, 0, flat[t])  # (W2*S, B)
-            torch.max(cand.view(W2, S, B), 0, out=(best, arg[t]))
-            own = torch.index_select(rewards[t], 0, pg.src[t]).sub_(pg.cost[t])
-            torch.add(best, own, out=keys[:S])
-        states = _trace(keys[:S], arg, pg.window)  # (B, T-1)
+        pg, tables, own = self.pair_graph(utilities.device)
+        rewards = self._rewards(u, graph, tables.scale)  # (L, N+1, B)
+        last = graph.num_rays - 2
+
+        def reward(l: int) -> torch.Tensor:  # state (a, b) of layer l: utility of a minus the cost a -> b
+            r = torch.index_select(rewards[l], 0, pg.src[l]).sub_(own[l])
+            return r.add_(torch.index_select(rewards[l + 1], 0, pg.dst[l])) if l == last else r
+
+        states = _lex_dp(tables, reward, utilities.shape[0])  # (B, L-1)
         nodes = torch.cat((pg.src.gather(1, states.T).T, pg.dst[last][states[:, -1:]]), 1)
         return self._plan_from_nodes(nodes, utilities)

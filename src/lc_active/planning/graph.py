@@ -36,6 +36,18 @@ __all__ = ["ConstraintGraph", "Plan", "Planner", "InfeasibleCurtainError", "node
 _SEARCH_SLACK = 1e-12
 
 
+def _first_and_count(valid: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """First True slot and number of True slots along dim 1 of a bool (L, W, S) tensor whose True slots
+    are contiguous (verified: fails loudly otherwise)."""
+    count = valid.sum(1)
+    first = valid.to(torch.int8).argmax(1)
+    slot = torch.arange(valid.shape[1], device=valid.device).view(1, -1, 1)
+    expect = (slot >= first.unsqueeze(1)) & (slot < (first + count).unsqueeze(1))
+    if not torch.equal(valid, expect):
+        raise ValueError("feasible successors are not contiguous although the laser angle is monotone along rays")
+    return first, count
+
+
 class InfeasibleCurtainError(ValueError):
     """No curtain satisfies the device's limits through nodes of finite utility."""
 
@@ -124,8 +136,8 @@ class ConstraintGraph:
         in_fov: (T, N) bool, node inside the laser's FOV (a contiguous run of nodes on every ray).
         succ_lo, succ_hi: (T-1, N) long, the feasible successors of node (t, n) are the nodes
             ``succ_lo[t, n] .. succ_hi[t, n]`` (inclusive) of ray t+1; empty when ``succ_lo > succ_hi``.
-        succ_index: (T-1, W, N) long, window slot w of node (t, n): ``succ_lo + w`` if feasible, else N
-            (a padding index).
+        succ_index: (T-1, W, N) long, window slot w of node (t, n): ``succ_lo + w`` if
+            ``w <= succ_hi - succ_lo``, else N (a padding index); W = the largest number of successors.
         dtheta2: (T-1, W, N) float64, squared laser-angle change of each window edge (rad^2; 0 if padded).
         delta_theta_max: the velocity limit per camera column (rad).
         direction: +1 if the laser angle increases with range along every ray, -1 if it decreases.
@@ -206,21 +218,24 @@ class ConstraintGraph:
         src = key[:-1]
         lo = torch.searchsorted(key[1:].contiguous(), (src - dmax - _SEARCH_SLACK).contiguous(), side="left")
         hi = torch.searchsorted(key[1:].contiguous(), (src + dmax + _SEARCH_SLACK).contiguous(), side="right") - 1
-        W = max(1, int((hi - lo + 1).max())) if T > 1 else 1
-        slot = torch.arange(W, device=ranges.device).view(1, W, 1)
-        cand = lo.unsqueeze(1) + slot  # (T-1, W, N)
+        span = max(1, int((hi - lo + 1).max())) if T > 1 else 1
+        cand = lo.unsqueeze(1) + torch.arange(span, device=ranges.device).view(1, span, 1)  # (T-1, span, N)
         cand_c = cand.clamp(max=N - 1)
-        theta_next = torch.gather(theta[1:].unsqueeze(1).expand(-1, W, -1), 2, cand_c)
-        fov_next = torch.gather(in_fov[1:].unsqueeze(1).expand(-1, W, -1), 2, cand_c)
+        theta_next = torch.gather(theta[1:].unsqueeze(1).expand(-1, span, -1), 2, cand_c)
+        fov_next = torch.gather(in_fov[1:].unsqueeze(1).expand(-1, span, -1), 2, cand_c)
         dtheta = theta_next - theta[:-1].unsqueeze(1)
         # Same rule as LightCurtainDevice.check_profile, without its 1e-9 rounding allowance.
         valid = (cand < N) & fov_next & in_fov[:-1].unsqueeze(1) & (dtheta.abs() <= dmax)
-        n_valid = valid.sum(1)
-        first_valid = valid.to(torch.int8).argmax(1)
+        first_valid, n_valid = _first_and_count(valid)
         succ_lo = lo + first_valid
         succ_hi = succ_lo + n_valid - 1
-        succ_index = torch.where(valid, cand, torch.full_like(cand, N))
-        dtheta2 = torch.where(valid, dtheta.square(), torch.zeros_like(dtheta))
+        W = max(1, int(n_valid.max())) if T > 1 else 1
+        slot = torch.arange(W, device=ranges.device).view(1, W, 1)
+        used = slot < n_valid.unsqueeze(1)
+        succ_index = torch.where(used, succ_lo.unsqueeze(1) + slot, torch.full_like(used, N, dtype=torch.long))
+        m = succ_index.clamp(max=N - 1)
+        dtheta = torch.gather(theta[1:].unsqueeze(1).expand(-1, W, -1), 2, m) - theta[:-1].unsqueeze(1)
+        dtheta2 = torch.where(used, dtheta.square(), torch.zeros_like(dtheta))
         return cls(ranges, nodes, theta, in_fov, succ_lo, succ_hi, succ_index, dtheta2, dmax, direction, ray_lo, ray_hi)
 
     def block(self) -> "ConstraintGraph":
