@@ -403,8 +403,8 @@ def raycast(
     prims: Primitives,
     n_objects: int,
     camera_height: float,
-    tile: tuple[int, int] = (16, 32),
-    budget: int = 1 << 21,
+    tile: tuple[int, int] = (8, 16),
+    budget: int = 1 << 19,
 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
     """Render planar depth and object visibility.
 
@@ -648,12 +648,17 @@ def generate_dataset(
     mot.parent.mkdir(parents=True, exist_ok=True)
     all_labels = []
     rows = [" ".join(MOT_COLUMNS)]
-    for i in tqdm(range(frames), desc=f"synthetic {world}", disable=not progress, unit="frame"):
-        f = generate_frame(cfg, seed, i)
-        write_depth_png_cm(depth_dir / f"{i:05d}.png", f.depth)
-        Image.fromarray(f.rgb).save(rgb_dir / f"{i:05d}.png")
-        rows += [_format_row(lab) for lab in f.labels]
-        all_labels.append(f.labels)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # per-frame tensors are small: extra intra-op threads only add contention
+    try:
+        for i in tqdm(range(frames), desc=f"synthetic {world}", disable=not progress, unit="frame"):
+            f = generate_frame(cfg, seed, i)
+            write_depth_png_cm(depth_dir / f"{i:05d}.png", f.depth)
+            Image.fromarray(f.rgb).save(rgb_dir / f"{i:05d}.png")
+            rows += [_format_row(lab) for lab in f.labels]
+            all_labels.append(f.labels)
+    finally:
+        torch.set_num_threads(threads)
     mot.write_text("\n".join(rows) + "\n")
     stats = dataset_statistics(all_labels)
     cam = cfg.camera()
