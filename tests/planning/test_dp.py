@@ -152,3 +152,23 @@ def test_vkitti_scale_plans_are_feasible(vkitti_device):
     assert accel.feasible.all()
     assert (accel.objective <= dp.objective + 1e-3).all()  # a tighter constraint cannot gain utility
     assert torch.equal(plan_feasibility(vkitti_device, accel.profile), accel.feasible)
+
+
+@pytest.mark.parametrize("interpolation", ["nearest", "bilinear"])
+@pytest.mark.parametrize("cls", [DPPlanner, AccelDPPlanner])
+def test_plan_from_map_equals_plan_from_node_utilities(tiny, cls, interpolation):
+    """The fused map -> keys path gives the same curtain as sampling utilities first."""
+    device = tiny[0](6, 5, 5, accel=cls is AccelDPPlanner, fov_deg=110.0)
+    planner = cls(device, n_nodes=5, r_min=2.0, r_max=12.0, interpolation=interpolation)
+    grid = BevGrid(-6.0, 1.0, 0.5, 0.5, 20, 16)  # some nodes fall off the map
+    maps = torch.randint(0, 3, (4, 20, 16), generator=torch.Generator().manual_seed(0)).float() * 0.5
+    maps[:, 3, 4] = float("-inf")
+    u = planner.utilities(maps, grid)
+    try:
+        reference = planner.plan_utilities(u)
+    except InfeasibleCurtainError:
+        pytest.skip("this random device admits no curtain")
+    plan = planner.plan(maps, grid)
+    if interpolation == "nearest":
+        assert torch.equal(plan.node_indices, reference.node_indices)
+    assert torch.allclose(plan.objective, reference.objective)

@@ -150,4 +150,5 @@ class GreedyPlanner(GraphPlanner):
             nearest = gap.masked_fill(~graph.in_fov[t + 1], float("inf")).argmin(1)
             node = torch.where(tie.any(1), choice, nearest)
             nodes.append(node)
-        return self._plan_from_nodes(torch.stack(nodes, 1), utilities)
+        nodes = torch.stack(nodes, 1)
+        return self._plan_from_nodes(nodes, self._picked(u, nodes), utilities.dtype)

@@ -156,6 +156,61 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
     return path.view(L1 + 1, batch).T
 
 
+@dataclass(frozen=True)
+class _BlockSampler:
+    """Sampling of maps at the reachable rays' nodes, into the DP's (L, N, B) layout.
+
+    Maps are extended to (M + 2) values per map: the M cells (``i * nz + j``), then ``outside_map`` (slot M)
+    and -inf (slot M + 1, used for nodes outside the laser FOV).
+
+    Attributes:
+        index: (K, L, N) long into the extended map; weight: (K, L, N) float64 (K = 1 or 4).
+        used: (U,) long, the cells referenced by in-FOV nodes; has_outside: some in-FOV node is off the map.
+    """
+
+    index: torch.Tensor
+    weight: torch.Tensor
+    used: torch.Tensor
+    has_outside: bool
+
+    @classmethod
+    def build(cls, grid: BevGrid, block: ConstraintGraph, interpolation: str) -> "_BlockSampler":
+        L, N = block.in_fov.shape
+        lookup = node_lookup(grid, block.nodes, interpolation)
+        K, M = lookup.index.shape[0], grid.nx * grid.nz
+        inside = lookup.inside.view(L, N)
+        index = lookup.index.view(K, L, N)
+        weight = lookup.weight.view(K, L, N)
+        first = torch.arange(K, device=index.device).view(K, 1, 1) == 0
+        special = torch.where(block.in_fov, M, M + 1)  # off the map: outside_map; outside the FOV: -inf
+        plain = inside & block.in_fov
+        index = torch.where(plain, index, special)
+        weight = torch.where(plain, weight, first.to(torch.float64))
+        used = torch.unique(index[(weight > 0) & plain])
+        return cls(index, weight, used, bool((block.in_fov & ~inside).any()))
+
+    def sample(self, ext_t: torch.Tensor) -> torch.Tensor:
+        """Extended maps transposed (M + 2, B) float64 -> node values (L, N, B)."""
+        out = ext_t[self.index[0]]
+        if self.index.shape[0] == 1:  # nearest: weights are 1
+            return out
+        for k in range(self.index.shape[0]):
+            w = self.weight[k].unsqueeze(-1)
+            term = torch.where(w > 0, (out if k == 0 else ext_t[self.index[k]]) * w, 0.0)  # -inf of weight 0 adds 0
+            total = term if k == 0 else total + term
+        return total
+
+    def path(self, ext: torch.Tensor, nodes: torch.Tensor) -> torch.Tensor:
+        """Values (B, L) float64 of the chosen nodes (B, L) from extended maps (B, M + 2)."""
+        rays = torch.arange(nodes.shape[1], device=nodes.device)
+        total = torch.zeros(nodes.shape, dtype=torch.float64, device=nodes.device)
+        for k in range(self.index.shape[0]):
+            w = self.weight[k][rays, nodes]
+            v = ext.gather(1, self.index[k][rays, nodes])
+            total = total + torch.where(w > 0, v * w, 0.0)
+        return total
+
+
 class GraphPlanner(Planner):
     """Base of the planners that choose one node per ray on the ``ConstraintGraph``.
 
@@ -191,6 +246,7 @@ class GraphPlanner(Planner):
         self._graphs: dict[torch.device, ConstraintGraph] = {}
         self._blocks: dict[torch.device, ConstraintGraph] = {}
         self._lookups: dict[tuple[BevGrid, torch.device], NodeLookup] = {}
+        self._samplers: dict[tuple[BevGrid, torch.device], _BlockSampler] = {}
 
     def graph(self, torch_device=None) -> ConstraintGraph:
         """The constraint graph on ``torch_device`` (built on first use, then cached)."""
@@ -229,13 +285,12 @@ class GraphPlanner(Planner):
         return self.block(utilities.device), utilities[:, graph.ray_lo : graph.ray_hi + 1]
 
     def _rewards(self, utilities: torch.Tensor, graph: ConstraintGraph, scale: int) -> torch.Tensor:
-        """(T, N + 1, B) float64 node keys ``Uq * scale`` (-inf if forbidden); row N is a -inf pad."""
+        """Block utilities (B, L, N) -> (L, N, B) float64 node keys ``Uq * scale`` (-inf if forbidden)."""
         uq = quantise_utilities(utilities, self.utility_tol).masked_fill(~graph.in_fov, float("-inf"))
-        pad = torch.full_like(uq[:, :, :1], float("-inf"))
-        return (torch.cat((uq, pad), 2) * scale).permute(1, 2, 0).contiguous()
+        return (uq * scale).permute(1, 2, 0).contiguous()
 
-    def _plan_from_nodes(self, nodes: torch.Tensor, utilities: torch.Tensor) -> Plan:
-        """Plan record for the chosen nodes (B, L) long of the reachable rays; utilities (B, T, N)."""
+    def _plan_from_nodes(self, nodes: torch.Tensor, picked: torch.Tensor, dtype: torch.dtype) -> Plan:
+        """Plan record for chosen nodes (B, L) long of the reachable rays, with their utilities (B, L)."""
         graph = self.graph(nodes.device)
         B, T = nodes.shape[0], graph.num_rays
         full = torch.full((B, T), -1, dtype=torch.long, device=nodes.device)
@@ -243,10 +298,42 @@ class GraphPlanner(Planner):
         lit = full >= 0
         rays = torch.arange(T, device=nodes.device)
         profile = graph.nodes[rays, full.clamp(min=0)].masked_fill(~lit.unsqueeze(-1), float("nan"))  # (B, T, 2)
-        picked = utilities.gather(2, full.clamp(min=0).unsqueeze(-1)).squeeze(-1).to(torch.float64)
-        objective = picked.masked_fill(~lit, 0.0).sum(1)
-        return self._finish(full, profile, objective.to(utilities.dtype))
+        return self._finish(full, profile, picked.to(torch.float64).sum(1).to(dtype))
 
+    def _picked(self, utilities: torch.Tensor, nodes: torch.Tensor) -> torch.Tensor:
+        """Utilities (B, L) of the chosen nodes (B, L), from block utilities (B, L, N)."""
+        return utilities.gather(2, nodes.unsqueeze(-1)).squeeze(-1)
+
+    def sampler(self, grid: BevGrid, torch_device=None) -> "_BlockSampler":
+        """Cached sampling of maps on ``grid`` at the reachable rays' nodes (see ``_BlockSampler``)."""
+        block = self.block(torch_device)
+        key = (grid, block.nodes.device)
+        if key not in self._samplers:
+            self._samplers[key] = _BlockSampler.build(grid, block, self.interpolation)
+        return self._samplers[key]
+
+    def _map_keys(self, utilities_map: torch.Tensor, grid: BevGrid, scale: int) -> tuple[torch.Tensor, torch.Tensor, _BlockSampler]:
+        """Maps (B, nx, nz) -> node keys (L, N, B) (= ``_rewards`` of ``utilities``) in one gather.
+
+        Returns (keys, extended flat maps (B, M+2) float64, sampler) for ``_BlockSampler.path``.
+        """
+        if utilities_map.dim() != 3 or utilities_map.shape[1:] != (grid.nx, grid.nz):
+            raise ValueError(f"utility maps must be (B, {grid.nx}, {grid.nz}) for this grid, got {tuple(utilities_map.shape)}")
+        if torch.isnan(utilities_map).any() or (utilities_map == float("inf")).any():
+            raise ValueError("utility maps must not contain NaN or +inf (use -inf to forbid a cell)")
+        sampler = self.sampler(grid, utilities_map.device)
+        B = utilities_map.shape[0]
+        flat = utilities_map.flatten(1).to(torch.float64)
+        ext = torch.cat((flat, flat.new_full((B, 1), self.outside_map), flat.new_full((B, 1), float("-inf"))), 1)
+        keys = sampler.sample(ext.T.contiguous())  # (L, N, B) float utilities, -inf where forbidden
+        # q_b from the referenced cells (and the outside value): equal to quantise_utilities' max over nodes
+        # for nearest sampling, an upper bound of it for bilinear.
+        used = flat[:, sampler.used].abs()
+        peak = used.masked_fill(used == float("inf"), 0.0).amax(1) if used.shape[1] else flat.new_zeros(B)
+        if sampler.has_outside:
+            peak = peak.clamp(min=abs(self.outside_map))
+        q = torch.where(peak > 0, self.utility_tol * peak, torch.full_like(peak, self.utility_tol))
+        return keys.div_(q).round_().mul_(scale), ext, sampler
 
 class DPPlanner(GraphPlanner):
     """Exact velocity-limited DP with the paper's hierarchical smoothness tie-break.
@@ -267,13 +354,18 @@ class DPPlanner(GraphPlanner):
             self._dp_tables[key] = _tables(g.succ_index, g.succ_lo, g.dtheta2, g.delta_theta_max, self.utility_tol)
         return self._dp_tables[key]
 
+    def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None) -> Plan:
+        tables = self.tables(utilities_map.device)
+        rewards, ext, sampler = self._map_keys(utilities_map, grid, tables.scale)  # (L, N, B)
+        nodes = _lex_dp(tables, rewards.__getitem__, utilities_map.shape[0])
+        return self._plan_from_nodes(nodes, sampler.path(ext, nodes), utilities_map.dtype)
+
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
         tables = self.tables(utilities.device)
-        rewards = self._rewards(u, graph, tables.scale)  # (L, N+1, B)
-        N = graph.num_nodes
-        nodes = _lex_dp(tables, lambda l: rewards[l, :N], utilities.shape[0])
-        return self._plan_from_nodes(nodes, utilities)
+        rewards = self._rewards(u, graph, tables.scale)  # (L, N, B)
+        nodes = _lex_dp(tables, rewards.__getitem__, utilities.shape[0])
+        return self._plan_from_nodes(nodes, self._picked(u, nodes), utilities.dtype)
 
 
 @dataclass(frozen=True)
@@ -369,16 +461,27 @@ class AccelDPPlanner(GraphPlanner):
         window = torch.where(slot < n_valid.unsqueeze(1), first.unsqueeze(1) + slot, torch.full_like(slot, S).expand(T - 2, W2, S))
         return _PairGraph(src, dst, d2.unsqueeze(-1), window, first)
 
+    def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None) -> Plan:
+        _, tables, _ = self.pair_graph(utilities_map.device)
+        rewards, ext, sampler = self._map_keys(utilities_map, grid, tables.scale)  # (L, N, B)
+        nodes = self._solve(rewards, utilities_map.shape[0])
+        return self._plan_from_nodes(nodes, sampler.path(ext, nodes), utilities_map.dtype)
+
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
-        pg, tables, own = self.pair_graph(utilities.device)
-        rewards = self._rewards(u, graph, tables.scale)  # (L, N+1, B)
-        last = graph.num_rays - 2
+        _, tables, _ = self.pair_graph(utilities.device)
+        nodes = self._solve(self._rewards(u, graph, tables.scale), utilities.shape[0])
+        return self._plan_from_nodes(nodes, self._picked(u, nodes), utilities.dtype)
+
+    def _solve(self, rewards: torch.Tensor, batch: int) -> torch.Tensor:
+        """Node keys (L, N, B) -> chosen nodes (B, L) of the reachable rays."""
+        pg, tables, own = self.pair_graph(rewards.device)
+        rewards = torch.cat((rewards, torch.full_like(rewards[:, :1], float("-inf"))), 1)  # pad node N
+        last = rewards.shape[0] - 2
 
         def reward(l: int) -> torch.Tensor:  # state (a, b) of layer l: utility of a minus the cost a -> b
             r = torch.index_select(rewards[l], 0, pg.src[l]).sub_(own[l])
             return r.add_(torch.index_select(rewards[l + 1], 0, pg.dst[l])) if l == last else r
 
-        states = _lex_dp(tables, reward, utilities.shape[0])  # (B, L-1)
-        nodes = torch.cat((pg.src.gather(1, states.T).T, pg.dst[last][states[:, -1:]]), 1)
-        return self._plan_from_nodes(nodes, utilities)
+        states = _lex_dp(tables, reward, batch)  # (B, L-1)
+        return torch.cat((pg.src.gather(1, states.T).T, pg.dst[last][states[:, -1:]]), 1)
