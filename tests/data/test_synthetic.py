@@ -97,8 +97,7 @@ def test_round_trip_visible_pixels_inside_boxes_and_visibility_fields(tmp_path):
         assert (s.depth[fin] - f.depth[fin]).abs().max() <= 0.0051
         pts = cam_to_ego(CAM.backproject(s.depth))  # (H, W, 3) ego frame
         ray_len = CAM.pixel_rays().norm(dim=-1)
-        objects = [o for o in _layout(np.random.default_rng([7, i]), CFG)]
-        labelled = [o for o in objects if o.name is not None]
+        labelled = [o for o in _layout(np.random.default_rng([7, i]), CFG) if o.name is not None]
         for j, lab in enumerate(f.labels):
             mask = f.instance == j
             visible = int(mask.sum())

@@ -328,9 +328,16 @@ def _primitives(objects: list[_Object], camera_height: float) -> Primitives:
             return (-ey, -ez, ex)
 
         for a, b, c, ha, hb, hc in ob.boxes:
-            bc.append(cam(a, b, c)), ba.append((e_l, e_w, e_h)), bh.append((ha, hb, hc)), bo.append(i)
+            bc.append(cam(a, b, c))
+            ba.append((e_l, e_w, e_h))
+            bh.append((ha, hb, hc))
+            bo.append(i)
         for a, b, c, r, hl, axis in ob.cylinders:
-            cc.append(cam(a, b, c)), ca.append(e_h if axis == "up" else e_w), cr.append(r), chl.append(hl), co.append(i)
+            cc.append(cam(a, b, c))
+            ca.append(e_h if axis == "up" else e_w)
+            cr.append(r)
+            chl.append(hl)
+            co.append(i)
     f = dict(dtype=torch.float32)
     return Primitives(
         torch.tensor(bc, **f).reshape(-1, 3), torch.tensor(ba, **f).reshape(-1, 3, 3),
