@@ -8,8 +8,9 @@ heading, ``yaw`` counter-clockwise about ego z from ego x; see :mod:`lc_active.g
 * 3D IoU: BEV intersection area x overlap of the vertical extents ``[z - h/2, z + h/2]`` over the union
   of the two volumes (the KITTI ``box3d_overlap`` definition; boxes only rotate about the vertical).
 
-Algorithm: Sutherland-Hodgman clipping of box ``a``'s rectangle by the four edge half-planes of box
-``b``, vectorised over all pairs (no Python loop over boxes), then the shoelace formula. Every
+Algorithm: box ``a``'s rectangle is expressed in the frame of box ``b`` (where ``b`` is axis-aligned and
+centred), clipped by ``b``'s four edge half-planes (Sutherland-Hodgman, vectorised over all pairs, no
+Python loop over boxes), and measured with the shoelace formula. Every
 intermediate polygon is convex, so clipping a k-gon by one half-plane gives at most k + 1 vertices and
 the result has at most 4 + 4 = 8; buffers are fixed at 8 vertices.
 
@@ -88,13 +89,13 @@ def box_corners_bev(boxes: torch.Tensor) -> torch.Tensor:
     return torch.stack((x[:, None] + c * lx - s * ly, y[:, None] + s * lx + c * ly), dim=-1)
 
 
-def _clip_by_halfplane(poly: torch.Tensor, n: torch.Tensor, p0: torch.Tensor, p1: torch.Tensor):
-    """Clip convex polygons by the half-plane left of the directed line p0 -> p1.
+def _clip_axis(poly: torch.Tensor, n: torch.Tensor, axis: int, sign: float, half: torch.Tensor):
+    """Clip convex polygons by the half-plane ``sign * v[axis] <= half`` (an edge of an axis-aligned box).
 
     Args:
         poly: (P, K, 2) vertices; the first ``n[p]`` of row p are valid, in counter-clockwise order.
         n: (P,) vertex counts.
-        p0, p1: (P, 2) the clipping edge.
+        axis: 0 (x) or 1 (y); sign: +1.0 or -1.0; half: (P,) the half-size along ``axis``.
     Returns:
         (P, min(2K, 8), 2) clipped vertices (valid ones first, same orientation) and their counts (P,).
     """
@@ -102,25 +103,26 @@ def _clip_by_halfplane(poly: torch.Tensor, n: torch.Tensor, p0: torch.Tensor, p1
     idx = torch.arange(K, device=poly.device)
     valid = idx < n[:, None]
     nxt = torch.where(idx + 1 < n[:, None], idx + 1, 0)  # cyclic successor among the valid vertices
-    poly_next = torch.gather(poly, 1, nxt[..., None].expand(P, K, 2))
-    edge = p1 - p0
-    # cross(edge, v - p0) = |edge| x signed distance of v to the line (> 0 on the left = inside)
-    d = edge[:, None, 0] * (poly[..., 1] - p0[:, None, 1]) - edge[:, None, 1] * (poly[..., 0] - p0[:, None, 0])
+    d = half[:, None] - sign * poly[..., axis]  # distance inside the edge, metres
     d_next = torch.gather(d, 1, nxt)
-    tol = EPS_M * edge.norm(dim=-1, keepdim=True)
-    inside, inside_next = d >= -tol, d_next >= -tol
+    inside, inside_next = d >= -EPS_M, d_next >= -EPS_M
     keep = valid & inside
     crosses = valid & (inside != inside_next)
-    # |d - d_next| > tol where the two ends are on different sides, so the division is safe there
+    # |d - d_next| > EPS_M where the two ends are on different sides, so the division is safe there
     t = (d / torch.where(crosses, d - d_next, torch.ones_like(d))).clamp(0.0, 1.0)
-    hit = poly + t[..., None] * (poly_next - poly)
-    cand = torch.stack((poly, hit), dim=2).reshape(P, 2 * K, 2)  # vertex i, then the crossing after it
-    mask = torch.stack((keep, crosses), dim=2).reshape(P, 2 * K)
+    poly_next = torch.gather(poly, 1, nxt[..., None].expand(P, K, 2))
+    hit = torch.addcmul(poly, t[..., None], poly_next - poly)
+    hit[..., axis] = (sign * half)[:, None].expand(P, K)  # the crossing lies on the edge exactly
+    # compaction: vertex i (if kept) and then its crossing (if any) go to consecutive output slots
+    count = keep.long() + crosses.long()
+    first = count.cumsum(dim=1) - count
     cap = min(2 * K, _MAX_VERTS)
-    pos = mask.long().cumsum(dim=1) - 1
-    pos = torch.where(mask & (pos < cap), pos, torch.full_like(pos, cap))  # slot `cap` collects the rest
-    out = poly.new_zeros(P, cap + 1, 2).scatter_(1, pos[..., None].expand(P, 2 * K, 2), cand)
-    return out[:, :cap], mask.sum(dim=1).clamp(max=cap)
+    dump = torch.full_like(first, cap)  # slot `cap` collects the unused entries
+    out = poly.new_zeros(P, cap + 1, 2)
+    out.scatter_(1, torch.where(keep & (first < cap), first, dump)[..., None].expand(P, K, 2), poly)
+    second = first + keep.long()
+    out.scatter_(1, torch.where(crosses & (second < cap), second, dump)[..., None].expand(P, K, 2), hit)
+    return out[:, :cap], count.sum(dim=1).clamp(max=cap)
 
 
 def _polygon_area(poly: torch.Tensor, n: torch.Tensor) -> torch.Tensor:
@@ -149,15 +151,21 @@ def _pair_overlaps(a: torch.Tensor, b: torch.Tensor, ia: torch.Tensor, ib: torch
     for start in range(0, P, CHUNK_PAIRS):
         sl = slice(start, start + CHUNK_PAIRS)
         aa, bb = a[ia[sl]].double(), b[ib[sl]].double()
-        origin = bb[:, :2].clone()
-        aa[:, :2] -= origin  # relative coordinates: positions far from the origin lose no precision
-        bb[:, :2] -= origin
-        poly = corners_a = box_corners_bev(aa)
+        # a in the frame of b (centre at the origin, axes along b's length and width): b becomes the
+        # axis-aligned rectangle |x| <= l_b / 2, |y| <= w_b / 2, and positions far away lose no precision
+        dx, dy = aa[:, 0] - bb[:, 0], aa[:, 1] - bb[:, 1]
+        c, s = torch.cos(bb[:, 6]), torch.sin(bb[:, 6])
+        local = torch.stack((c * dx + s * dy, c * dy - s * dx, aa[:, 2], aa[:, 3], aa[:, 4], aa[:, 5],
+                             aa[:, 6] - bb[:, 6]), dim=1)
+        poly = corners_a = box_corners_bev(local)
         n = four = torch.full((poly.shape[0],), 4, device=a.device, dtype=torch.long)
-        clip = box_corners_bev(bb)
-        for e in range(4):
-            poly, n = _clip_by_halfplane(poly, n, clip[:, e], clip[:, (e + 1) % 4])
+        half_l, half_w = bb[:, 3] / 2, bb[:, 4] / 2
+        for axis, sign, half in ((0, 1.0, half_l), (1, 1.0, half_w), (0, -1.0, half_l), (1, -1.0, half_w)):
+            poly, n = _clip_axis(poly, n, axis, sign, half)
         inter = _polygon_area(poly, n)
+        local_b = torch.zeros_like(bb)
+        local_b[:, 3:5] = bb[:, 3:5]
+        clip = box_corners_bev(local_b)
         # Areas by the same shoelace sum as the intersection: identical boxes then give exactly 1.
         area_a, area_b = _polygon_area(corners_a, four), _polygon_area(clip, four)
         inter = torch.minimum(inter, torch.minimum(area_a, area_b))
