@@ -206,6 +206,26 @@ def test_difficulty_rules_change_the_result():
     assert res["bbox/hard/iou0.7/R40"] == pytest.approx(50.0)
 
 
+def test_a_detection_shared_by_two_gts_goes_to_the_first_gt_in_label_order():
+    # Per frame, 2D boxes on one image row: GT A = x 100..200, GT B = 110..210; detection d1 = 108..208
+    # (score 0.9 - f/1000) has IoU 92/108 = 0.85 with A and 98/102 = 0.96 with B; d2 = 120..220 (score
+    # 0.8 - f/1000) has IoU 90/110 = 0.82 with B but only 80/120 = 0.67 < 0.7 with A.
+    # Label order A, B: A takes d1 (its only candidate), B takes d2: all 80 GTs found, P = 1: AP 100.
+    row = [100.0, 160.0]
+    a = ("Car", [100.0, row[0], 200.0, row[1]], [0.0, 1.6, 20.0], 0.0)
+    b = ("Car", [110.0, row[0], 210.0, row[1]], [1.0, 1.6, 20.0], 0.0)
+    d1 = ("Car", [108.0, row[0], 208.0, row[1]], [0.5, 1.6, 20.0], 0.0)
+    d2 = ("Car", [120.0, row[0], 220.0, row[1]], [1.0, 1.6, 20.0], 0.0)
+    dets = [with_scores([d1, d2], [0.9 - f / 1000, 0.8 - f / 1000]) for f in range(40)]
+    assert evaluate([anno([a, b]) for _ in range(40)], dets)["bbox/moderate/iou0.7/R40"] == pytest.approx(100.0)
+    # Label order B, A: B takes d1 (highest score, then largest IoU), A has no candidate left, d2 is an FP.
+    # 80 GTs, 40 TPs whose scores (>= 0.861) all beat the FPs' (<= 0.8): thresholds at TP i = 0, 1, 3, ..., 39
+    # (k = 0..20, recall k / 40), P = 1 there and 0 beyond recall 1/2: AP_R40 = 20 / 40 = 50, AP11 = 6 / 11
+    res = evaluate([anno([b, a]) for _ in range(40)], dets)
+    assert res["bbox/moderate/iou0.7/R40"] == pytest.approx(50.0)
+    assert res["bbox/moderate/iou0.7/R11"] == pytest.approx(6 / 11 * 100)
+
+
 def test_low_detections_are_ignored_not_false_positives():
     gts, dets = hand_worked_case()
     for d in dets:  # the FP detections get 2D height 30 px (> 25 but < 40): ignored only at easy difficulty

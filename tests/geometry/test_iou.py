@@ -178,3 +178,12 @@ def test_bad_boxes_raise_clear_errors(bad, message):
 def test_aligned_needs_equal_lengths():
     with pytest.raises(ValueError, match="same number"):
         bev_iou_aligned(random_boxes(3, 0), random_boxes(4, 0))
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")
+def test_cuda_matches_cpu():
+    a, b = random_boxes(64, 8, dtype=torch.float32), random_boxes(48, 9, dtype=torch.float32)
+    for fn in (bev_iou, iou_3d):
+        got = fn(a.cuda(), b.cuda())
+        assert got.device.type == "cuda"
+        torch.testing.assert_close(got.cpu(), fn(a, b))
