@@ -302,7 +302,7 @@ def test_format_table():
     res = evaluate(gts, dets)
     table = format_table({"step 0": res, "step 1": res})
     lines = table.splitlines()
-    assert lines[0] == "|  | 3D APR11 @0.5 | 3D APR11 @0.7 | BEV APR11 @0.5 | BEV APR11 @0.7 |"
+    assert lines[0] == "|  | 3D AP11 @0.5 | 3D AP11 @0.7 | BEV AP11 @0.5 | BEV AP11 @0.7 |"
     assert lines[2] == "| step 0 | 65.45 | 65.45 | 65.45 | 65.45 |" and len(lines) == 4
     assert "65.00" in format_table(res, ap="R40")
     with pytest.raises(ValueError, match="difficulty"):

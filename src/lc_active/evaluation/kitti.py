@@ -408,7 +408,8 @@ def format_table(
     rows = {"": results} if all(isinstance(v, (int, float)) for v in results.values()) else results
     names = {"3d": "3D", "bev": "BEV", "bbox": "2D", "aos": "AOS"}
     cols = [(m, t) for m in metrics for t in thresholds]
-    head = ["", *[f"{names.get(m, m)} AP{ap} @{t:g}" for m, t in cols]]
+    ap_name = "AP11" if ap == "R11" else "AP_R40"
+    head = ["", *[f"{names.get(m, m)} {ap_name} @{t:g}" for m, t in cols]]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for label, res in rows.items():
         cells = [res.get(f"{m}/{difficulty}/iou{t:g}/{ap}") for m, t in cols]
