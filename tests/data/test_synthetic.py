@@ -155,3 +155,30 @@ def test_ensure_generates_once_and_refuses_other_parameters(tmp_path, capsys):
         ensure_synthetic_dataset(tmp_path, splits, {"scale": 0.25, "max_forward": 30.0})
     with pytest.raises(ValueError, match="distinct seeds"):
         ensure_synthetic_dataset(tmp_path, {"a": {"frames": 1, "seed": 0}, "b": {"frames": 1, "seed": 0}})
+
+
+def test_a_single_beam_at_lidar_height_sees_only_the_cabin_of_a_car():
+    """Cars are body + cabin + wheels: at 1.35 m above the ground (0.3 m below the camera) only the cabin,
+    at most 60% of the car's length and away from its ends, is there, while the body reaches the ends."""
+    cfg = GeneratorConfig(scale=0.5)
+    cam = cfg.camera()
+    n_cars = 0
+    for i in range(3):
+        f = generate_frame(cfg, 11, i)
+        pts = cam_to_ego(cam.backproject(torch.where(torch.isfinite(f.depth), f.depth, torch.zeros_like(f.depth))))
+        for j, lab in enumerate(f.labels):
+            if lab["orig_label"] != "Car" or lab["occluded"] != 0 or lab["truncr"] > 0:
+                continue
+            p = pts[f.instance == j]
+            yaw = -lab["ry"] - math.pi / 2
+            along = (p[:, 0] - lab["z3d"]) * math.cos(yaw) + (p[:, 1] + lab["x3d"]) * math.sin(yaw)
+            beam = (p[:, 2] + 0.3).abs() < 0.03
+            body = (p[:, 2] + 1.65 - 0.5).abs() < 0.1  # 0.4-0.6 m above the ground
+            if beam.sum() < 5 or body.sum() < 5:
+                continue
+            n_cars += 1
+            # cabin: length <= 0.6 l, centre shifted back by <= 0.1 l -> |along| <= 0.4 l; the body reaches the ends
+            assert along[beam].abs().max() <= 0.4 * lab["l3d"] + 0.05
+            assert (along[beam].max() - along[beam].min()) <= 0.6 * lab["l3d"] + 0.05
+            assert along[body].abs().max() >= lab["l3d"] / 2 - 0.15  # a pixel at 25 m spans 7 cm
+    assert n_cars >= 3
