@@ -454,7 +454,8 @@ def raycast(
         if len(owner) == 0:
             continue
         r = _pixel_rects(corners, camera)
-        overlap = (
+        nonempty = (r[:, 0] <= r[:, 1]) & (r[:, 2] <= r[:, 3])
+        overlap = nonempty[None] & (
             (r[None, :, 1] >= tile_u0[:, None]) & (r[None, :, 0] <= tile_u0[:, None] + tw - 1)
             & (r[None, :, 3] >= tile_v0[:, None]) & (r[None, :, 2] <= tile_v0[:, None] + th - 1)
         )  # (T, N) fmt: skip
