@@ -129,30 +129,36 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
     dev = tables.index.device
     keys = torch.full((S + 1, batch), float("-inf"), dtype=torch.float64, device=dev)  # row S: pad
     keys[:S] = reward(L1)
-    succ = torch.empty(L1, S, batch, dtype=torch.float32, device=dev)  # chosen successor (exact < 2^24)
-    best = torch.empty(S, batch, dtype=torch.float64, device=dev)
-    code = torch.empty_like(best)
+    best = torch.empty(L1, S, batch, dtype=torch.float64, device=dev)  # amax per layer, slot code included
     W = tables.width
+    head = keys[:S]
+    # views made once: per-ray Python overhead matters at T = 1242
+    views = list(zip(tables.index.unbind(0), tables.cost.unbind(0), best.unbind(0)))
     for l in range(L1 - 1, -1, -1):
-        cand = torch.index_select(keys, 0, tables.index[l])  # (W*S, B)
-        cand.sub_(tables.cost[l])
-        torch.amax(cand.view(W, S, batch), 0, out=best)
-        torch.floor(best, out=keys[:S])
-        torch.sub(best, keys[:S], out=code)
-        torch.sub(tables.last_slot[l], code, alpha=tables.code_base, out=succ[l])
-        keys[:S].add_(reward(l))
-    top, start = keys[:S].max(0)
+        index, cost, out = views[l]
+        cand = torch.index_select(keys, 0, index)  # (W*S, B)
+        if W == 1:
+            torch.sub(cand, cost, out=out)
+        else:
+            cand.sub_(cost)
+            torch.amax(cand.view(W, S, batch), 0, out=out)
+        torch.floor(out, out=head)
+        head.add_(reward(l))
+    top, start = head.max(0)
     dead = top == float("-inf")
     if dead.any():
         raise InfeasibleCurtainError(
             f"no curtain satisfies the device's limits through nodes of finite utility for map(s) "
             f"{dead.nonzero().flatten().tolist()} (nodes outside the laser FOV or with utility -inf are forbidden)"
         )
-    nxt = succ.long()  # states with -inf keys hold garbage; the trace never visits them
+    # decode every slot at once: successor = first + W - 1 - P * code (exact); dead states (-inf) give NaN,
+    # mapped to 0, and the trace never visits them
+    nxt = torch.floor(best).sub_(best).mul_(tables.code_base).add_(tables.last_slot).nan_to_num_(0.0).long()
     path = torch.empty(L1 + 1, 1, batch, dtype=torch.long, device=dev)
     path[0, 0] = start
+    steps, nodes = nxt.unbind(0), path.unbind(0)
     for l in range(L1):
-        torch.gather(nxt[l], 0, path[l], out=path[l + 1])
+        torch.gather(steps[l], 0, nodes[l], out=nodes[l + 1])
     return path.view(L1 + 1, batch).T
 
 
@@ -357,14 +363,14 @@ class DPPlanner(GraphPlanner):
     def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None) -> Plan:
         tables = self.tables(utilities_map.device)
         rewards, ext, sampler = self._map_keys(utilities_map, grid, tables.scale)  # (L, N, B)
-        nodes = _lex_dp(tables, rewards.__getitem__, utilities_map.shape[0])
+        nodes = _lex_dp(tables, rewards.unbind(0).__getitem__, utilities_map.shape[0])
         return self._plan_from_nodes(nodes, sampler.path(ext, nodes), utilities_map.dtype)
 
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
         tables = self.tables(utilities.device)
         rewards = self._rewards(u, graph, tables.scale)  # (L, N, B)
-        nodes = _lex_dp(tables, rewards.__getitem__, utilities.shape[0])
+        nodes = _lex_dp(tables, rewards.unbind(0).__getitem__, utilities.shape[0])
         return self._plan_from_nodes(nodes, self._picked(u, nodes), utilities.dtype)
 
 
