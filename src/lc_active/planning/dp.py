@@ -6,19 +6,24 @@ the smallest smoothness cost ``S = sum_t (theta[t+1, n_{t+1}] - theta[t, n_t])^2
 
 Tolerances (ties are decided by integer arithmetic, never by float equality of accumulated sums):
 
-* every node utility of map b is rounded to a multiple of ``q_b = utility_tol * max_n |U_b|`` (the
-  largest finite utility of that map; ``q_b = utility_tol`` for an all-zero map), so two curtains are tied
-  exactly when their rounded sums agree, i.e. their sums agree to within ``T * q_b``;
+* every node utility of map b is rounded to a multiple of ``q_b = utility_tol * max |U_b|``, the largest
+  finite |utility| of that map's nodes (``plan_utilities``) or of the map cells the nodes sample plus
+  ``outside_map`` where used (``plan``; the same value for nearest sampling, an upper bound for bilinear);
+  ``q_b = utility_tol`` for an all-zero map. Two curtains tie exactly when their rounded sums agree, so
+  sums within about ``L * q_b`` of each other may tie;
 * every squared laser-angle change is rounded to a multiple of ``delta_theta_max^2 / R``, where ``R`` (levels
-  per transition, at most 2^20) is the largest value for which the combined key below stays an exact integer
-  in float64; for the VKITTI graph (T = 1242, utility_tol = 1e-6) ``R = 5843``.
+  per transition, at most 2^20) is the largest value for which the key below stays an exact float64 number;
+  for the VKITTI graph (1190 reachable rays, utility_tol = 1e-6) ``R = 397`` for ``DPPlanner`` and 6376 for
+  ``AccelDPPlanner``. Smoothness is thus compared to within ``(L - 1) * delta_theta_max^2 / R``.
 
-The two criteria are folded into one exact float64 integer key ``K = Jq * (R (T - 1) + 1) - Sq``, which
-orders curtains lexicographically because ``0 <= Sq <= R (T - 1)``. The backward recursion over rays is
-``K_t(n) = Uq_t(n) * SCALE + max_{m in succ(t, n)} (K_{t+1}(m) - Cq_t(n, m))``; each node's successors
-are one contiguous interval, stored as a window of W slots, so one ray costs a handful of fused tensor ops
-over (W, N, B). Infeasible nodes (outside the laser FOV or of utility -inf) carry key ``-inf``. Among
-exactly equal keys the lowest window slot (nearest successor) wins.
+The two criteria are folded into one exact integer key ``K = Jq * (R (L - 1) + 1) - Sq``, which orders
+curtains lexicographically because ``0 <= Sq <= R (L - 1)``. The backward recursion over the L reachable
+rays is ``K_t(n) = Uq_t(n) * SCALE + max_{m in succ(t, n)} (K_{t+1}(m) - Cq_t(n, m))``; each node's
+successors are one contiguous interval, stored as a compact window of W slots, and the arg-max slot rides in
+the key's fraction (``(W-1-w) / P``, P the power of two >= W), so one ray costs five tensor ops over
+(W, N, B): gather, subtract, amax, floor, add. Infeasible nodes (outside the laser FOV or of utility -inf)
+carry key ``-inf``. Among exactly equal keys the lowest window slot (nearest successor) wins. Rays that no
+node of which lies inside the laser FOV are skipped (see ``planning.graph``).
 """
 
 from __future__ import annotations
