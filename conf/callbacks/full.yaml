@@ -1,6 +1,10 @@
 # default + the noise-robustness sweep, the timing study and bird's-eye figures.
 defaults:
   - default
+  - /planner@timing.planners.dp: dp
+  - /planner@timing.planners.frontoparallel_uncertainty: frontoparallel_uncertainty
+  - /planner@timing.planners.greedy_minvel: greedy_minvel
+  - /planner@timing.planners.random: random
 noise_sweep:
   _target_: lc_active.callbacks.sweep.CurtainSweep
   num_curtains: ${eval_curtains}
@@ -11,3 +15,8 @@ figures:
   _target_: lc_active.callbacks.figures.BevFigures
   num_scenes: 3
   num_curtains: 3
+timing:
+  _target_: lc_active.callbacks.timing.Timing
+  _recursive_: false     # planner configs are instantiated by the callback, with the device
+  num_frames: 20
+  max_curtains: 3

@@ -12,3 +12,4 @@ log_every_n_steps: 10
 num_sanity_val_steps: 0
 deterministic: false
 enable_progress_bar: true
+fast_dev_run: false      # true = one train, val and test batch (smoke test)

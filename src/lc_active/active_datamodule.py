@@ -66,12 +66,18 @@ class ActiveDataModule(L.LightningDataModule):
         self.generation = generation
         self.seed = seed
         self._frozen_detector = None
+        self.curtains_generated = 0
 
     def prepare_data(self) -> None:
         self.scenes.prepare_data()
 
     def setup(self, stage: str | None = None) -> None:
         self.scenes.setup(stage)
+
+    def teardown(self, stage: str) -> None:
+        if stage == "fit":
+            rank = self.trainer.global_rank if getattr(self, "trainer", None) is not None else 0
+            print(f"[rank {rank}] generated {self.curtains_generated} training curtains ({self.generation})", flush=True)
 
     def train_dataloader(self):
         return self.scenes.train_dataloader()
@@ -112,6 +118,7 @@ class ActiveDataModule(L.LightningDataModule):
             counts = self.sample_curtain_counts(len(scenes), gen)
             steps = self.loop.run(self.generation_detector(), scenes.depth, scenes.camera, counts, detect_every_step=False, generator=gen)
             points = steps[-1].points
+            self.curtains_generated += int(counts.sum())
         else:
             counts = torch.zeros(len(scenes), dtype=torch.long, device=scenes.depth.device)
             self.loop.check_camera(scenes.camera)

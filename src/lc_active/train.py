@@ -22,14 +22,20 @@ from lc_active.sensors.noise import CurtainNoise
 
 CONFIG_DIR = str(Path(__file__).resolve().parents[2] / "conf")
 
-__all__ = ["build", "train", "main"]
+__all__ = ["build", "build_loop", "make_planner", "train", "main"]
+
+
+def make_planner(planner_cfg: DictConfig, device):
+    """Instantiate a planner config with the shared device (passed after composition: Hydra would turn the
+    device dataclass into a config node if it were given as an instantiate() keyword)."""
+    return instantiate(planner_cfg, _partial_=True)(device=device)
 
 
 def build_loop(cfg: DictConfig, planner_cfg: DictConfig | None = None) -> ActivePerception:
     """LiDAR + curtain simulator + planner sharing one light-curtain device."""
     device = instantiate(cfg.sensor)
     simulator = CurtainSimulator(device, **cfg.curtain)
-    planner = instantiate(planner_cfg if planner_cfg is not None else cfg.planner, device=device)
+    planner = make_planner(planner_cfg if planner_cfg is not None else cfg.planner, device)
     noise = CurtainNoise.preset(cfg.noise) if cfg.noise else None
     return ActivePerception(instantiate(cfg.lidar), simulator, planner, noise, cfg.uncertainty_reduce)
 

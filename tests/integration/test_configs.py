@@ -1,0 +1,58 @@
+"""Every experiment composes and instantiates; config mistakes give clear errors."""
+
+from pathlib import Path
+
+import lightning as L
+import pytest
+from hydra.errors import MissingConfigException
+from omegaconf import OmegaConf
+
+from lc_active.active_datamodule import ActiveDataModule
+from lc_active.lit_module import ActiveDetectorModule
+from lc_active.train import CONFIG_DIR, build
+
+EXPERIMENTS = sorted(p.stem for p in (Path(CONFIG_DIR) / "experiment").glob("*.yaml"))
+
+
+def test_there_are_the_paper_experiments():
+    for name in ("vkitti_3curtains", "synthia_3curtains", "synthetic_3curtains", "synthetic_random", "synthetic_fixed_15",
+                 "synthetic_fixed_30", "synthetic_fixed_45", "synthetic_greedy_random", "synthetic_greedy_minvel",
+                 "synthetic_frontoparallel_uncertainty", "synthetic_sb_only", "synthetic_offline", "synthetic_noise10"):
+        assert name in EXPERIMENTS
+
+
+@pytest.mark.parametrize("name", EXPERIMENTS)
+def test_experiment_composes_and_instantiates(name, compose, tmp_path):
+    cfg = compose([f"+experiment={name}"], tmp_path)
+    gpu = cfg.trainer.accelerator == "gpu"
+    if gpu:  # no GPU here: instantiate everything else with the CPU trainer preset
+        cfg.trainer = compose([f"+experiment={name}", "trainer=cpu"], tmp_path).trainer
+    datamodule, module, trainer = build(cfg)
+    assert isinstance(datamodule, ActiveDataModule) and isinstance(module, ActiveDetectorModule)
+    assert isinstance(trainer, L.Trainer)
+    device = datamodule.loop.device_model
+    assert datamodule.loop.planner.device is device  # planner and simulator share one device object
+    if name.endswith("3curtains"):
+        assert cfg.max_curtains == 3
+    if name in ("vkitti_3curtains", "synthia_3curtains"):
+        assert gpu and cfg.model.rpn_filters == 128
+    OmegaConf.to_yaml(cfg, resolve=True)
+
+
+def test_baselines_train_with_one_curtain(compose, tmp_path):
+    cfg = compose(["+experiment=synthetic_random"], tmp_path)
+    assert cfg.max_curtains == 1 and cfg.planner._target_.endswith("RandomFrontoparallel") or "random" in cfg.planner._target_.lower()
+
+
+def test_unknown_experiment_lists_the_available_ones(compose, tmp_path):
+    with pytest.raises(MissingConfigException) as err:
+        compose(["+experiment=vkiti_3curtains"], tmp_path)
+    assert "vkitti_3curtains" in str(err.value)
+
+
+def test_evaluate_config_requires_a_checkpoint(compose, tmp_path):
+    from lc_active.evaluate import evaluate
+
+    cfg = compose(["+experiment=smoke", f"ckpt_path={tmp_path / 'missing.ckpt'}"], tmp_path, config_name="evaluate")
+    with pytest.raises(FileNotFoundError, match="checkpoint"):
+        evaluate(cfg)

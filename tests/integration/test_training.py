@@ -1,0 +1,105 @@
+"""End-to-end: real Hydra configs, real Lightning training with online curtains, real sweeps."""
+
+import copy
+
+import lightning as L
+import pytest
+import torch
+
+from lc_active.train import build, train
+
+PLANNERS = ["dp", "dp_accel", "random", "fixed_15", "fixed_30", "fixed_45", "greedy_random", "greedy_minvel", "frontoparallel_uncertainty"]
+
+
+def smoke_cfg(compose, smoke_data, tmp_path, *overrides):
+    return compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", *overrides], tmp_path)
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_fast_dev_run_train_and_sweep_for_each_planner(planner, compose, smoke_data, tmp_path):
+    accel = ["sensor.max_angular_acceleration_deg_s2=5e7"] if planner == "dp_accel" else []
+    cfg = smoke_cfg(compose, smoke_data, tmp_path, f"planner={planner}", "trainer.fast_dev_run=true", "eval_curtains=2", *accel)
+    train(cfg)
+    table = (tmp_path / "sweep_test.md").read_text()
+    assert "| 2 |" in table  # rows for 0, 1 and 2 curtains
+    assert (tmp_path / "sweep_test.csv").exists() and (tmp_path / "sweep_test.png").exists()
+
+
+class RecordBatches(L.Callback):
+    """Keeps every training batch and the detector weights it was generated with."""
+
+    def __init__(self, perturb_after_first: bool = False):
+        self.batches, self.weights, self.perturb = [], [], perturb_after_first
+
+    def on_train_batch_start(self, trainer, pl_module, batch, batch_idx):
+        self.batches.append(batch)
+        self.weights.append(copy.deepcopy(pl_module.detector.state_dict()))
+
+    def on_train_batch_end(self, trainer, pl_module, outputs, batch, batch_idx):
+        if self.perturb and batch_idx == 0:
+            with torch.no_grad():  # a large change of the confidence head moves the uncertainty map
+                for name, p in pl_module.detector.named_parameters():
+                    if "cls" in name:
+                        p.add_(torch.randn(p.shape, generator=torch.Generator().manual_seed(1)) * 3.0)
+
+
+class StepLog(L.Callback):
+    def __init__(self):
+        self.steps = []
+
+    def on_train_batch_start(self, trainer, pl_module, batch, batch_idx):
+        self.steps.append(trainer.global_step)
+
+
+def regenerate(datamodule, module, weights, batch):
+    detector = copy.deepcopy(module.detector)
+    detector.load_state_dict(weights)
+    scenes = batch.scenes
+    steps = datamodule.loop.run(detector, scenes.depth, scenes.camera, batch.num_curtains, detect_every_step=False)
+    return steps[-1].points
+
+
+@pytest.mark.parametrize("generation", ["online", "offline"])
+def test_curtains_follow_current_weights_only_when_online(generation, compose, smoke_data, tmp_path):
+    cfg = smoke_cfg(compose, smoke_data, tmp_path, f"generation={generation}", "trainer.max_steps=2", "test=false",
+                    "~callbacks.val_sweep", "~callbacks.sweep", "trainer.limit_val_batches=0", "data.batch_size=4")
+    datamodule, module, trainer = build(cfg)
+    recorder = RecordBatches(perturb_after_first=True)
+    trainer.callbacks.append(recorder)
+    # every sample gets the maximum number of curtains, so the comparison is about curtains only
+    datamodule.sample_curtain_counts = lambda n, gen: torch.full((n,), datamodule.max_curtains, dtype=torch.long)
+    trainer.fit(module, datamodule=datamodule)
+    second = recorder.batches[1]
+    with_current = regenerate(datamodule, module, recorder.weights[1], second)
+    with_initial = regenerate(datamodule, module, recorder.weights[0], second)
+    assert not torch.equal(with_current, with_initial)  # the perturbation does move the curtains
+    expected, other = (with_current, with_initial) if generation == "online" else (with_initial, with_current)
+    assert torch.equal(second.points, expected)
+    assert not torch.equal(second.points, other)
+
+
+class StopAfter(L.Callback):
+    """Interrupts training after ``steps`` optimiser steps (as a killed job would be)."""
+
+    def __init__(self, steps: int):
+        self.stop_at = steps
+
+    def on_train_batch_end(self, trainer, pl_module, outputs, batch, batch_idx):
+        if trainer.global_step >= self.stop_at:
+            trainer.should_stop = True
+
+
+def test_resume_continues_the_step_count(compose, smoke_data, tmp_path):
+    common = ["test=false", "~callbacks.val_sweep", "~callbacks.sweep", "trainer.limit_val_batches=0",
+              "callbacks.checkpoint.every_n_train_steps=1", "max_curtains=1", "trainer.max_steps=3"]
+    datamodule, module, trainer = build(smoke_cfg(compose, smoke_data, tmp_path, *common))
+    trainer.callbacks.append(StopAfter(2))
+    trainer.fit(module, datamodule=datamodule)
+    ckpt = tmp_path / "checkpoints" / "last.ckpt"
+    assert trainer.global_step == 2 and ckpt.exists()
+    cfg = smoke_cfg(compose, smoke_data, tmp_path, *common, f"ckpt_path={ckpt}")
+    datamodule, module, trainer = build(cfg)
+    log = StepLog()
+    trainer.callbacks.append(log)
+    trainer.fit(module, datamodule=datamodule, ckpt_path=str(ckpt))
+    assert log.steps == [2] and trainer.global_step == 3
