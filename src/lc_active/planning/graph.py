@@ -214,28 +214,30 @@ class ConstraintGraph:
             raise ValueError("the camera rays that reach the laser's FOV are not contiguous; check the device")
 
         dmax = device.delta_theta_max
-        key = (direction * theta).contiguous()  # increasing along every ray
-        src = key[:-1]
-        lo = torch.searchsorted(key[1:].contiguous(), (src - dmax - _SEARCH_SLACK).contiguous(), side="left")
-        hi = torch.searchsorted(key[1:].contiguous(), (src + dmax + _SEARCH_SLACK).contiguous(), side="right") - 1
-        span = max(1, int((hi - lo + 1).max())) if T > 1 else 1
-        cand = lo.unsqueeze(1) + torch.arange(span, device=ranges.device).view(1, span, 1)  # (T-1, span, N)
-        cand_c = cand.clamp(max=N - 1)
-        theta_next = torch.gather(theta[1:].unsqueeze(1).expand(-1, span, -1), 2, cand_c)
-        fov_next = torch.gather(in_fov[1:].unsqueeze(1).expand(-1, span, -1), 2, cand_c)
-        dtheta = theta_next - theta[:-1].unsqueeze(1)
-        # Same rule as LightCurtainDevice.check_profile, without its 1e-9 rounding allowance.
-        valid = (cand < N) & fov_next & in_fov[:-1].unsqueeze(1) & (dtheta.abs() <= dmax)
-        first_valid, n_valid = _first_and_count(valid)
-        succ_lo = lo + first_valid
-        succ_hi = succ_lo + n_valid - 1
+        key = (direction * theta).contiguous()  # increasing along every ray; key_m - key_n = +-(theta_m - theta_n)
+        src, nxt = key[:-1], key[1:].contiguous()
+        # successors m of node n: key_m - key_n in [-dmax, dmax], a contiguous run since key is increasing;
+        # searchsorted on slightly widened bounds, then one exact step with check_profile's own comparison
+        lo = torch.searchsorted(nxt, (src - dmax - _SEARCH_SLACK).contiguous(), side="left")
+        hi = torch.searchsorted(nxt, (src + dmax + _SEARCH_SLACK).contiguous(), side="right") - 1
+        lo = lo + (torch.gather(nxt, 1, lo.clamp(max=N - 1)) - src < -dmax).long()
+        hi = hi - (torch.gather(nxt, 1, hi.clamp(min=0)) - src > dmax).long()
+        before = torch.gather(nxt, 1, (lo - 1).clamp(0, N - 1)) - src
+        after = torch.gather(nxt, 1, (hi + 1).clamp(0, N - 1)) - src
+        if (((lo > 0) & (lo <= N - 1) & (before >= -dmax)) | ((hi < N - 1) & (hi >= 0) & (after <= dmax))).any():
+            raise ValueError("successor intervals could not be resolved exactly (nodes closer than 1e-12 rad?)")
+        # in-FOV nodes of ray t+1 form the run first..first+count-1; sources outside the FOV have none
+        lo = torch.maximum(lo, first[1:].unsqueeze(1))
+        hi = torch.minimum(hi, (first + count - 1)[1:].unsqueeze(1))
+        hi = torch.where(in_fov[:-1], hi, lo - 1)
+        succ_lo, succ_hi = lo, torch.maximum(hi, lo - 1)
+        n_valid = succ_hi - succ_lo + 1
         W = max(1, int(n_valid.max())) if T > 1 else 1
         slot = torch.arange(W, device=ranges.device).view(1, W, 1)
         used = slot < n_valid.unsqueeze(1)
-        succ_index = torch.where(used, succ_lo.unsqueeze(1) + slot, torch.full_like(used, N, dtype=torch.long))
-        m = succ_index.clamp(max=N - 1)
-        dtheta = torch.gather(theta[1:].unsqueeze(1).expand(-1, W, -1), 2, m) - theta[:-1].unsqueeze(1)
-        dtheta2 = torch.where(used, dtheta.square(), torch.zeros_like(dtheta))
+        succ_index = torch.where(used, succ_lo.unsqueeze(1) + slot, N)
+        dtheta = torch.gather(theta[1:].unsqueeze(1).expand(-1, W, -1), 2, succ_index.clamp(max=N - 1)) - theta[:-1].unsqueeze(1)
+        dtheta2 = torch.where(used, dtheta.square(), 0.0)
         return cls(ranges, nodes, theta, in_fov, succ_lo, succ_hi, succ_index, dtheta2, dmax, direction, ray_lo, ray_hi)
 
     def block(self) -> "ConstraintGraph":
