@@ -4,7 +4,8 @@ Usage: python benchmarks/evaluation.py [--frames 1165] [--steps 10] [--dets 20] 
 Builds synthetic frames (4-12 GT cars/vans per frame, projected with KITTI-like intrinsics) and, per
 curtain step, about ``--dets`` detections per frame (jittered GT boxes that tighten with the step, plus
 clutter), converted with ``detections_to_kitti_annos``. Prints the seconds for the conversion and for
-``evaluate`` over all steps (the target is under 10 s for the defaults) and the moderate AP11 per step.
+``evaluate`` over all steps (wall clock, the target is under 10 s for the defaults, and CPU time, which
+shared machines disturb less) and the moderate AP11 per step.
 """
 
 from __future__ import annotations
@@ -69,15 +70,16 @@ def main() -> None:
     start = time.perf_counter()
     dt_steps = [detections_to_kitti_annos([d for d, _ in step], [s for _, s in step], camera) for step in raw]
     t_convert = time.perf_counter() - start
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     results = {f"step {k}": evaluate(gt_annos, dt) for k, dt in enumerate(dt_steps)}
-    t_eval = time.perf_counter() - start
+    t_eval, cpu_eval = time.perf_counter() - start, time.process_time() - cpu_start
 
     print(f"{args.frames} frames x {args.steps} steps, {n_dets / (args.frames * args.steps):.1f} detections and "
           f"{sum(len(b) for b in gt_boxes) / args.frames:.1f} GT boxes per frame, 1 torch thread")
     print(f"convert (detections_to_kitti_annos): {t_convert:6.2f} s")
     per_step = t_eval / args.steps
-    print(f"evaluate (all {args.steps} steps):      {t_eval:6.2f} s  ({per_step:.2f} s per step; target < 10 s)")
+    print(f"evaluate (all {args.steps} steps):      {t_eval:6.2f} s  ({per_step:.2f} s per step; target < 10 s), "
+          f"CPU time {cpu_eval:.2f} s")
     print(format_table(results))
 
 

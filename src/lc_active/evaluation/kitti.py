@@ -275,34 +275,41 @@ def _eval_metric(ov, pd, pg, gt, dt, gt_frame, dc_hit, thr, difficulty, cls, com
     rank = np.zeros(len(ug), dtype=np.int64)
     rank[~alone] = 1 + np.arange(len(frames)) - np.searchsorted(frames, frames, side="left")
     rank = rank[cg]
+    # A lone GT with a single candidate simply gets it whenever it is available: no matching needed.
+    single = (alone & (np.bincount(cg, minlength=len(ug)) == 1))[cg]
+    sd, sg = cd[single], cg[single]
     order = np.lexsort((cd, cg, rank))
+    order = order[~single[order]]
     cd, cg, cov, rank = cd[order], cg[order], cov[order], rank[order]
-    score, dign, gign = dt["score"], ign_dt[ud], ign_gt[ug]
+    score, dign, gign = dt["score"][ud], ign_dt[ud], ign_gt[ug]
 
     # pass 1: highest score wins; the scores of the true positives pick the thresholds
-    chosen = _greedy_match(cd, cg, rank, score[ud][cd][None], len(ud), len(ug))[0][0]
+    chosen = _greedy_match(cd, cg, rank, score[cd][None], len(ud), len(ug))[0][0]
+    chosen[sg] = sd
     tp1 = (chosen >= 0) & (gign == 0)
     tp1[tp1] &= dign[chosen[tp1]] == 0
-    thresholds = _thresholds(score[ud][chosen[tp1]], n_valid)
+    thresholds = _thresholds(score[chosen[tp1]], n_valid)
     T = len(thresholds)
     if T == 0:
         return (0.0, 0.0), ((0.0, 0.0) if compute_aos else None)
 
     # pass 2, all thresholds at once: largest IoU among counted detections, else the first ignored one
-    above = score[ud][None, :] >= thresholds[:, None]  # (T, U)
+    above = score[None, :] >= thresholds[:, None]  # (T, U)
     key = np.where(above[:, cd], np.where(dign[cd] == 0, 2.0 + cov, 1.0)[None], -np.inf)
     chosen, assigned = _greedy_match(cd, cg, rank, key, len(ud), len(ug))
+    chosen[:, sg] = np.where(above[:, sd], sd[None], -1)
+    assigned[:, sd] = above[:, sd]
     tp_mask = (chosen >= 0) & (gign == 0)[None] & (dign[np.maximum(chosen, 0)] == 0)
     tp = tp_mask.sum(1)
     # FP: counted detections above the threshold that no GT took
-    counted_scores = np.sort(score[ign_dt == 0])
+    counted_scores = np.sort(dt["score"][ign_dt == 0])
     n_above = len(counted_scores) - np.searchsorted(counted_scores, thresholds, side="left")
     fp = n_above - (assigned & (dign == 0)[None]).sum(1)
     if dc_hit is not None:  # ... minus those inside a DontCare region (2D metric)
         dc_det = np.flatnonzero(dc_hit & (ign_dt == 0))
         where = np.minimum(np.searchsorted(ud, dc_det), max(len(ud) - 1, 0))
         taken = assigned[:, where] & (ud[where] == dc_det)[None] if len(ud) else np.zeros((T, len(dc_det)), bool)
-        fp -= ((score[dc_det][None, :] >= thresholds[:, None]) & ~taken).sum(1)
+        fp -= ((dt["score"][dc_det][None, :] >= thresholds[:, None]) & ~taken).sum(1)
     precision = np.divide(tp, tp + fp, out=np.zeros(T), where=(tp + fp) > 0)
     ap = _ap(precision)
     if not compute_aos:
@@ -349,11 +356,15 @@ def evaluate(
     pd, pg = _frame_pairs(n_dt, n_gt)
     dontcare = gt["lname"] == "dontcare"
     overlaps = {"bbox": _box_iou_2d(dt["bbox"][pd], gt["bbox"][pg])}
-    real = ~dontcare[pg]  # DontCare rows have no 3D box
+    # 3D overlaps only where the BEV circumcircles meet (DontCare rows have no 3D box)
+    radius_dt = np.hypot(dt["dimensions"][:, 1], dt["dimensions"][:, 2]) / 2
+    radius_gt = np.hypot(gt["dimensions"][:, 1], gt["dimensions"][:, 2]) / 2
+    gap = np.hypot(*(dt["location"][pd][:, [0, 2]] - gt["location"][pg][:, [0, 2]]).T)
+    near = np.flatnonzero(~dontcare[pg] & (gap <= radius_dt[pd] + radius_gt[pg] + 1e-6))
     bev, iou3 = np.zeros(len(pd)), np.zeros(len(pd))
-    if real.any():
-        b, t = bev_and_3d_iou_aligned(_ego_boxes(dt)[pd[real]], _ego_boxes(gt)[pg[real]])
-        bev[real], iou3[real] = b.numpy(), t.numpy()
+    if len(near):
+        b, t = bev_and_3d_iou_aligned(_ego_boxes(dt)[pd[near]], _ego_boxes(gt)[pg[near]])
+        bev[near], iou3[near] = b.numpy(), t.numpy()
     overlaps["bev"], overlaps["3d"] = bev, iou3
     dc_pair = dontcare[pg]
     dc_det, dc_ov = pd[dc_pair], _box_iou_2d(dt["bbox"][pd[dc_pair]], gt["bbox"][pg[dc_pair]], over_first=True)
