@@ -21,8 +21,10 @@ from lc_active.data.synthetic import GeneratorConfig, generate_dataset, generate
 from lc_active.data.vkitti import VKittiDataset
 
 
-def rate(n: int, seconds: float) -> str:
-    return f"{n / seconds:7.2f} frames/s ({1000 * seconds / n:7.1f} ms/frame)"
+def rate(n: int, seconds: float, cpu: float | None = None) -> str:
+    """Wall-clock frames/s and ms/frame, plus this process's CPU ms/frame (robust to other load) if given."""
+    out = f"{n / seconds:7.2f} frames/s ({1000 * seconds / n:7.1f} ms/frame"
+    return out + (f", CPU {1000 * cpu / n:6.1f} ms/frame)" if cpu is not None else ")")
 
 
 def main() -> None:
@@ -36,27 +38,27 @@ def main() -> None:
         cfg = GeneratorConfig(scale=scale)
         cam = cfg.camera()
         generate_frame(cfg, 99, 0)  # warm-up
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         for i in range(a.frames):
             generate_frame(cfg, 99, i)
-        render = time.perf_counter() - t
+        render, render_cpu = time.perf_counter() - t, time.process_time() - c
         with tempfile.TemporaryDirectory() as root:
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             generate_dataset(root, a.frames, 99, cfg, world="bench", progress=False)
-            written = time.perf_counter() - t
+            written, written_cpu = time.perf_counter() - t, time.process_time() - c
             ds = VKittiDataset(root, ["bench"], ["clone"], scale=scale)
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             for i in range(len(ds)):
                 ds[i]
-            read = time.perf_counter() - t
+            read, read_cpu = time.perf_counter() - t, time.process_time() - c
             loader = DataLoader(ds, batch_size=2, num_workers=a.workers, collate_fn=collate_scenes)
             t = time.perf_counter()
             n = sum(len(b) for b in loader)
             loaded = time.perf_counter() - t
         print(f"{cam.width}x{cam.height}:")
-        print(f"  generate (render + labels)       {rate(a.frames, render)}")
-        print(f"  generate + write VKITTI files     {rate(a.frames, written)}")
-        print(f"  read, direct indexing             {rate(len(ds), read)}")
+        print(f"  generate (render + labels)       {rate(a.frames, render, render_cpu)}")
+        print(f"  generate + write VKITTI files     {rate(a.frames, written, written_cpu)}")
+        print(f"  read, direct indexing             {rate(len(ds), read, read_cpu)}")
         print(f"  read, DataLoader {a.workers} workers, batch 2 {rate(n, loaded)} (incl. worker start-up)")
 
 

@@ -51,7 +51,6 @@ __all__ = [
 #: Depth beyond the VKITTI far plane (655.35 m, the largest 16-bit cm value) counts as no surface.
 FAR_PLANE = 655.34
 _NEAR = 0.05  # metres; primitives entirely closer than this (in camera z) are culled
-LABELLED = ("Car", "Van", "Truck", "Pedestrian")
 _COLORS = ("Black", "White", "Red", "Blue", "Silver", "Grey", "Green", "Yellow")
 
 
@@ -139,7 +138,7 @@ class _Object:
     axis ``"up"`` or ``"side"`` (along b).
     """
 
-    name: str | None  # a LABELLED class, or None for stuff (buildings, poles, ...)
+    name: str | None  # "Car", "Van", "Truck" or "Pedestrian" (labelled), None for stuff (buildings, poles, ...)
     x: float
     y: float
     yaw: float
