@@ -10,9 +10,9 @@ heading, ``yaw`` counter-clockwise about ego z from ego x; see :mod:`lc_active.g
 
 Algorithm: box ``a``'s rectangle is expressed in the frame of box ``b`` (where ``b`` is axis-aligned and
 centred), clipped by ``b``'s four edge half-planes (Sutherland-Hodgman, vectorised over all pairs, no
-Python loop over boxes), and measured with the shoelace formula. Every
-intermediate polygon is convex, so clipping a k-gon by one half-plane gives at most k + 1 vertices and
-the result has at most 4 + 4 = 8; buffers are fixed at 8 vertices.
+Python loop over boxes), and measured with the shoelace formula. Every intermediate polygon is convex,
+so clipping a k-gon by one half-plane gives at most k + 1 vertices and the result has at most
+4 + 4 = 8; buffers are fixed at 8 vertices.
 
 Precision: computed in float64 in coordinates relative to box ``b``'s centre (no cancellation from
 positions ~70 m away from the origin); results are returned in the inputs' floating dtype. A vertex within
@@ -22,7 +22,7 @@ intersection is clamped to ``[0, min(area_a, area_b)]``, so identical boxes give
 
 Conventions for degenerate input (documented behaviour, tested): boxes with zero length, width (or, for
 3D IoU, height) have zero area (volume) and an IoU of 0 with every box, themselves included; negative
-sizes, non-finite values and wrong shapes raise ``ValueError``.
+sizes, non-finite values, non-float dtypes and wrong shapes raise ``ValueError`` (non-tensors ``TypeError``).
 
 Works on any device (CPU or CUDA) unchanged; pairs are processed in chunks of ``CHUNK_PAIRS`` to bound
 memory, and pairs whose circumscribed circles do not meet are skipped (their IoU is 0), so the
