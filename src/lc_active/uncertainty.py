@@ -74,8 +74,9 @@ def anchor_map_to_camera_grid(values: torch.Tensor, anchors: torch.Tensor) -> tu
         raise ValueError(f"values grid {(ny, nx)} does not match anchors {tuple(anchors.shape[1:3])}")
     xs = anchors[0, 0, :, 0]  # (NX,) ego x of columns
     ys = anchors[0, :, 0, 1]  # (NY,) ego y of rows
-    dx = float(ys[1] - ys[0]) if ny > 1 else 1.0
-    dz = float(xs[1] - xs[0]) if nx > 1 else 1.0
+    # spacing from the whole span (in float64), not from one float32 difference, so that x0 + (n-1) dx lands on the last centre
+    dx = (float(ys[-1]) - float(ys[0])) / (ny - 1) if ny > 1 else 1.0
+    dz = (float(xs[-1]) - float(xs[0])) / (nx - 1) if nx > 1 else 1.0
     grid = BevGrid(x0=-float(ys[-1]), z0=float(xs[0]), dx=dx, dz=dz, nx=ny, nz=nx)
     return values.flip(-2), grid
 

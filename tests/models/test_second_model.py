@@ -12,7 +12,6 @@ from lc_active.uncertainty import uncertainty_map
 CONF = Path(__file__).resolve().parents[2] / "conf"
 
 
-
 @pytest.fixture(autouse=True)
 def one_thread():
     """On this shared 2-core machine two OpenMP threads contending with other processes made a step 15x slower
@@ -21,6 +20,7 @@ def one_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(n)
+
 
 def tiny(**kw):
     """A 20 x 20 m model (BEV 50 x 50 cells of 0.4 m) small enough for unit tests."""
