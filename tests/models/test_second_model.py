@@ -144,6 +144,25 @@ def test_clouds_without_valid_points(case):
         assert (grid.nx, grid.nz) == (50, 50)
 
 
+def test_empty_cloud_gives_no_detections_even_with_a_confident_head():
+    m = tiny()
+    m.eval()
+    with torch.no_grad():
+        m.head.conv_cls.bias.fill_(5.0)  # every anchor would score 0.99 on an empty map
+        pts, _ = make_scene(3)
+        out = m(batch_points([pts]), 2)  # sample 1 is empty
+    assert out["num_voxels"][1] == 0 and torch.sigmoid(out["cls_logits"][1]).min() > 0.9
+    dets = m.predict(out)
+    assert dets[0]["boxes"].shape[0] > 0 and dets[1]["boxes"].shape == (0, 7)
+
+
+def test_empty_batch_keeps_all_parameters_in_the_graph():
+    m = tiny()
+    m.train()
+    m.loss(m(torch.zeros(0, 5), 2), [torch.zeros(0, 7)] * 2)["loss"].backward()
+    assert all(p.grad is not None for p in m.parameters())
+
+
 def test_one_empty_sample_in_a_batch_and_mixed_bad_rows():
     m = tiny()
     m.eval()

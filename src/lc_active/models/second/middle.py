@@ -87,11 +87,14 @@ class SpMiddleFHD(nn.Module):
         """Voxel features (V, C_in) float and coords (V, 4) int32 ``(b, iz, iy, ix)`` -> BEV (B, C_out, H, W).
 
         With ``V = 0`` (every cloud empty) spconv is not called (it cannot build rule books for
-        zero voxels); the map is all zeros, the same value spconv's ``dense()`` gives an empty sample.
+        zero voxels); the map is all zeros, the same value spconv's ``dense()`` gives an empty sample, and the
+        encoder's parameters get zero (not missing) gradients.
         """
         h, w = self.bev_shape
         if voxel_coords.shape[0] == 0:
-            return voxel_features.new_zeros((batch_size, self.out_channels, h, w))
+            zeros = voxel_features.new_zeros((batch_size, self.out_channels, h, w))
+            # keep every parameter in the graph (zero gradient) so that DDP does not see unused parameters
+            return zeros + 0.0 * sum(p.sum() for p in self.parameters())
         x = spconv.SparseConvTensor(voxel_features, voxel_coords.int(), self.sparse_shape, batch_size)
         x = self.net(x).dense()  # (B, c3, D_out, H, W)
         return x.reshape(batch_size, -1, h, w)  # channels ordered (c, d), as in SECOND

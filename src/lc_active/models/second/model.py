@@ -145,5 +145,15 @@ class SECOND(nn.Module):
 
     @torch.no_grad()
     def predict(self, outputs: Mapping[str, torch.Tensor]) -> list[dict[str, torch.Tensor]]:
-        """Detections per sample: B dicts with ``boxes`` (D, 7) ego and ``scores`` (D,), D >= 0."""
-        return decode_predictions(outputs["cls_logits"], outputs["box_preds"], outputs["dir_logits"], self.anchors, **self.post_cfg)
+        """Detections per sample: B dicts with ``boxes`` (D, 7) ego and ``scores`` (D,), D >= 0.
+
+        A sample whose cloud gave no voxel (``outputs["num_voxels"] == 0``, e.g. the single beam hit nothing
+        in range) has no evidence: it gets no detections, whatever the biases of a trained head would score.
+        Its ``cls_logits`` (and so its uncertainty map) stay the network's output on an empty BEV map.
+        """
+        dets = decode_predictions(outputs["cls_logits"], outputs["box_preds"], outputs["dir_logits"], self.anchors, **self.post_cfg)
+        nv = outputs.get("num_voxels")
+        if nv is not None:
+            for i in torch.nonzero(nv == 0).flatten().tolist():
+                dets[i] = {"boxes": dets[i]["boxes"][:0], "scores": dets[i]["scores"][:0]}
+        return dets
