@@ -254,3 +254,26 @@ def test_overfits_synthetic_scenes_and_detects_the_cars():
         best = det["boxes"][iou.argmax(dim=1)]
         dyaw = torch.remainder(best[:, 6] - gt[:, 6] + math.pi / 2, math.pi) - math.pi / 2
         assert (dyaw.abs() < 0.3).all(), dyaw
+
+
+def test_paper_optimiser_schedule():
+    from lc_active.models.second import build_optimizer
+
+    p = torch.nn.Parameter(torch.ones(3))
+    opt, sched = build_optimizer([p], **{**_compose_optim(), "total_steps": 100})
+    lrs, betas = [], []
+    for _ in range(100):
+        lrs.append(opt.param_groups[0]["lr"])
+        betas.append(opt.param_groups[0]["betas"][0])
+        opt.step()
+        sched.step()
+    assert isinstance(opt, torch.optim.AdamW) and opt.param_groups[0]["weight_decay"] == 0.01
+    assert abs(lrs[0] - 2.25e-4) < 1e-9 and abs(max(lrs) - 2.25e-3) < 1e-9 and 35 <= lrs.index(max(lrs)) <= 41
+    assert abs(lrs[-1] - 2.25e-8) < 1e-9
+    assert abs(betas[0] - 0.95) < 1e-9 and abs(min(betas) - 0.85) < 1e-9
+
+
+def _compose_optim():
+    from omegaconf import OmegaConf
+
+    return OmegaConf.to_container(_compose("second").optim)

@@ -17,7 +17,7 @@ __all__ = ["build_optimizer"]
 
 def build_optimizer(
     params: Iterable[torch.nn.Parameter],
-    total_steps: int,
+    total_steps: int = 15775,
     lr_max: float = 2.25e-3,
     weight_decay: float = 0.01,
     div_factor: float = 10.0,
@@ -27,7 +27,11 @@ def build_optimizer(
     momentum_range: tuple[float, float] = (0.85, 0.95),
     **_: object,
 ) -> tuple[torch.optim.Optimizer, torch.optim.lr_scheduler.LRScheduler]:
-    """(AdamW, OneCycleLR stepped once per optimiser step). Extra keys (e.g. ``batch_size``) are ignored."""
+    """(AdamW, OneCycleLR stepped once per optimiser step); defaults are the paper's (15 775 steps).
+
+    Call as ``build_optimizer(model.parameters(), **model.optim_hparams)``; extra keys of the preset's
+    ``optim`` block (``batch_size``, ``grad_clip_norm``) are accepted and ignored (they are the trainer's).
+    """
     opt = torch.optim.AdamW(params, lr=lr_max / div_factor, betas=tuple(betas), weight_decay=weight_decay)
     sched = torch.optim.lr_scheduler.OneCycleLR(
         opt, max_lr=lr_max, total_steps=int(total_steps), pct_start=pct_start, anneal_strategy="cos",
