@@ -173,7 +173,7 @@ class ActivePerception:
                         plan = planner.plan(step.uncertainty, step.grid, generator=generator)
                         step.profile, step.feasible = plan.profile, plan.feasible
                     with self._timer(timings, "curtain", sync):
-                        returns = self.simulator(depth, step.profile.to(depth.dtype))
+                        returns = self.simulator(depth, step.profile)
                         if noise is not None:
                             returns = noise(returns, self.simulator, generator)
                         new = returns.points

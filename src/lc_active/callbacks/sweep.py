@@ -18,7 +18,7 @@ import lightning as L
 import torch
 import torch.distributed as dist
 
-from lc_active.evaluation.kitti import detections_to_kitti_anno, evaluate, gt_to_kitti_anno
+from lc_active.evaluation.kitti import detections_to_kitti_annos, evaluate, gt_to_kitti_anno
 from lc_active.sensors.noise import CurtainNoise
 
 __all__ = ["CurtainSweep", "output_dir", "gather_unique"]
@@ -52,7 +52,7 @@ class CurtainSweep(L.Callback):
         num_curtains: K_eval (paper: 10 for the generalisation study, 3 otherwise).
         name: metric prefix and file stem (e.g. ``"sweep"``, ``"noise10"``).
         noise: a noise preset name (``"paper10"``), a ``CurtainNoise``, or None.
-        classes: evaluated classes.
+        classes: evaluated classes (one class: metric keys without a class prefix, as logged).
         seed: random source for random planners and noise (fixed, so evaluation is repeatable).
         stages: ``"validate"`` and/or ``"test"``.
     """
@@ -77,14 +77,16 @@ class CurtainSweep(L.Callback):
         loop = trainer.datamodule.loop
         scenes = batch.scenes
         steps = loop.run(pl_module.detector, scenes.depth, scenes.camera, self.num_curtains, generator=self._generator, noise=self.noise)
-        cam = scenes.camera
+        per_step = [
+            detections_to_kitti_annos([d["boxes"] for d in s.detections], [d["scores"] for d in s.detections], scenes.camera)
+            for s in steps
+        ]
         for b, frame_id in enumerate(scenes.frame_ids):
             gt = gt_to_kitti_anno(
                 scenes.boxes[b].cpu(), scenes.names[b], scenes.bbox2d[b].cpu().numpy(),
                 scenes.truncated[b].cpu().numpy(), scenes.occluded[b].cpu().numpy(),
             )
-            dts = [detections_to_kitti_anno(s.detections[b]["boxes"], s.detections[b]["scores"], cam) for s in steps]
-            self._records.append((frame_id, (gt, dts)))
+            self._records.append((frame_id, (gt, [annos[b] for annos in per_step])))
 
     def on_validation_epoch_start(self, trainer, pl_module):
         if "validate" in self.stages and not trainer.sanity_checking:
@@ -115,7 +117,7 @@ class CurtainSweep(L.Callback):
         self.results[stage] = per_step
         for k, res in enumerate(per_step):
             for key in HEADLINE:
-                pl_module.log(f"{stage}/{self.name}/k{k}/{key}", res[f"Car/{key}"] if f"Car/{key}" in res else res[key], rank_zero_only=True)
+                pl_module.log(f"{stage}/{self.name}/k{k}/{key}", res[key], rank_zero_only=True)
         if trainer.is_global_zero:
             self._write(trainer, stage, per_step, len(records))
 

@@ -123,7 +123,8 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
     yields both the best key (its floor) and the arg-max slot (its fraction; lowest slot on equal keys).
 
     Args:
-        tables: static inputs; reward: callable l -> (S, B) float64 integer keys (-inf forbidden).
+        tables: static inputs; reward: (L, S, B) float64 integer keys (-inf forbidden), or a callable
+            l -> (S, B) computing them layer by layer.
         batch: B.
     Returns:
         (B, L) long, the chosen state of every layer.
@@ -133,22 +134,25 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
     L1, S = tables.last_slot.shape[:2]
     dev = tables.index.device
     keys = torch.full((S + 1, batch), float("-inf"), dtype=torch.float64, device=dev)  # row S: pad
-    keys[:S] = reward(L1)
     best = torch.empty(L1, S, batch, dtype=torch.float64, device=dev)  # amax per layer, slot code included
     W = tables.width
     head = keys[:S]
-    # views made once: per-ray Python overhead matters at T = 1242
-    views = list(zip(tables.index.unbind(0), tables.cost.unbind(0), best.unbind(0)))
-    for l in range(L1 - 1, -1, -1):
-        index, cost, out = views[l]
-        cand = torch.index_select(keys, 0, index)  # (W*S, B)
-        if W == 1:
-            torch.sub(cand, cost, out=out)
-        else:
-            cand.sub_(cost)
-            torch.amax(cand.view(W, S, batch), 0, out=out)
-        torch.floor(out, out=head)
-        head.add_(reward(l))
+    if isinstance(reward, torch.Tensor):  # (L, S, B): the whole recursion runs in TorchScript
+        _backward_pass(keys, best, tables.index, tables.cost, reward, W)
+    else:
+        keys[:S] = reward(L1)
+        # views made once: per-ray Python overhead matters at T = 1242
+        views = list(zip(tables.index.unbind(0), tables.cost.unbind(0), best.unbind(0)))
+        for l in range(L1 - 1, -1, -1):
+            index, cost, out = views[l]
+            cand = torch.index_select(keys, 0, index)  # (W*S, B)
+            if W == 1:
+                torch.sub(cand, cost, out=out)
+            else:
+                cand.sub_(cost)
+                torch.amax(cand.view(W, S, batch), 0, out=out)
+            torch.floor(out, out=head)
+            head.add_(reward(l))
     top, start = head.max(0)
     dead = top == float("-inf")
     if dead.any():
@@ -159,12 +163,41 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
     # decode every slot at once: successor = first + W - 1 - P * code (exact); dead states (-inf) give NaN,
     # mapped to 0, and the trace never visits them
     nxt = torch.floor(best).sub_(best).mul_(tables.code_base).add_(tables.last_slot).nan_to_num_(0.0).long()
-    path = torch.empty(L1 + 1, 1, batch, dtype=torch.long, device=dev)
+    return _trace(nxt, start).T
+
+
+@torch.jit.script
+def _backward_pass(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, cost: torch.Tensor, rewards: torch.Tensor, width: int) -> None:
+    """The backward recursion of ``_lex_dp`` for rewards given as one tensor (L, S, B), in place.
+
+    TorchScript removes the Python interpreter from the per-ray loop (about 2.5x faster at batch 1 on CPU);
+    the ops are the same as in the Python branch of ``_lex_dp``.
+    """
+    num_layers, states, batch = best.shape
+    head = keys[:states]
+    head.copy_(rewards[num_layers])
+    for i in range(num_layers):
+        layer = num_layers - 1 - i
+        cand = torch.index_select(keys, 0, index[layer])  # (W*S, B)
+        out = best[layer]
+        if width == 1:
+            torch.sub(cand, cost[layer], out=out)
+        else:
+            cand.sub_(cost[layer])
+            torch.amax(cand.view(width, states, batch), 0, out=out)
+        torch.floor(out, out=head)
+        head.add_(rewards[layer])
+
+
+@torch.jit.script
+def _trace(successor: torch.Tensor, start: torch.Tensor) -> torch.Tensor:
+    """Follow successor tables (L-1, S, B) from start states (B,) -> states (L, B)."""
+    num_layers = successor.shape[0]
+    path = torch.empty(num_layers + 1, 1, start.shape[0], dtype=torch.long, device=start.device)
     path[0, 0] = start
-    steps, nodes = nxt.unbind(0), path.unbind(0)
-    for l in range(L1):
-        torch.gather(steps[l], 0, nodes[l], out=nodes[l + 1])
-    return path.view(L1 + 1, batch).T
+    for layer in range(num_layers):
+        torch.gather(successor[layer], 0, path[layer], out=path[layer + 1])
+    return path.view(num_layers + 1, start.shape[0])
 
 
 @dataclass(frozen=True)
@@ -368,14 +401,14 @@ class DPPlanner(GraphPlanner):
     def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None) -> Plan:
         tables = self.tables(utilities_map.device)
         rewards, ext, sampler = self._map_keys(utilities_map, grid, tables.scale)  # (L, N, B)
-        nodes = _lex_dp(tables, rewards.unbind(0).__getitem__, utilities_map.shape[0])
+        nodes = _lex_dp(tables, rewards, utilities_map.shape[0])
         return self._plan_from_nodes(nodes, sampler.path(ext, nodes), utilities_map.dtype)
 
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
         tables = self.tables(utilities.device)
         rewards = self._rewards(u, graph, tables.scale)  # (L, N, B)
-        nodes = _lex_dp(tables, rewards.unbind(0).__getitem__, utilities.shape[0])
+        nodes = _lex_dp(tables, rewards, utilities.shape[0])
         return self._plan_from_nodes(nodes, self._picked(u, nodes), utilities.dtype)
 
 

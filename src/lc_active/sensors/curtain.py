@@ -129,14 +129,36 @@ class CurtainSimulator:
         if not self.enforce_limits:
             return torch.where(reachable, theta, nan), requested & ~reachable
         target = torch.where(reachable, theta, nan)
-        velocity_ok, acceleration_ok = dev.angle_limits_ok(target)
-        needs_clamp = ~(velocity_ok.all(-1) & acceleration_ok.all(-1))
+        needs_clamp = ~self._within_limits(target, reachable)
         executed = target.clone()
         if needs_clamp.any():
             executed[needs_clamp] = self._rate_limit(target[needs_clamp], reachable[needs_clamp])
         executed = torch.where(reachable, executed, nan)
         deviated = requested & ~((executed - theta).abs() <= 1e-9)
         return executed, deviated
+
+    def _within_limits(self, target: torch.Tensor, lit: torch.Tensor) -> torch.Tensor:
+        """(B,) whether the mirror can follow ``target`` (B, T) exactly; dark rays (NaN) are free.
+
+        Between consecutive lit rays t' < t the mirror has (t - t') columns to turn, so the velocity limit
+        is |theta_t - theta_t'| <= (t - t') * delta_theta_max. The acceleration limit is checked on runs of
+        consecutive lit rays; with dark gaps inside a curtain it falls back to the exact sequential clamp.
+        """
+        dev = self.device
+        T = target.shape[1]
+        idx = torch.arange(T, device=target.device).expand_as(target)
+        last_lit = torch.where(lit, idx, torch.full_like(idx, -1)).cummax(dim=1).values
+        prev = torch.cat((torch.full_like(last_lit[:, :1], -1), last_lit[:, :-1]), dim=1)  # previous lit ray
+        has_prev = lit & (prev >= 0)
+        prev_theta = target.gather(1, prev.clamp_min(0))
+        turn = (target - prev_theta).abs()
+        ok = torch.where(has_prev, turn <= (idx - prev) * dev.delta_theta_max + 1e-9, torch.ones_like(lit)).all(1)
+        if dev.delta2_theta_max is not None:
+            gaps = (has_prev & (idx - prev > 1)).any(1)
+            _, acceleration_ok = dev.angle_limits_ok(target)
+            triple_lit = lit[:, 2:] & lit[:, 1:-1] & lit[:, :-2]
+            ok &= ~gaps & torch.where(triple_lit, acceleration_ok, torch.ones_like(triple_lit)).all(1)
+        return ok
 
     def _rate_limit(self, target: torch.Tensor, requested: torch.Tensor) -> torch.Tensor:
         """Sequential velocity/acceleration clamp (B, T); only run for infeasible profiles.
@@ -179,10 +201,11 @@ class CurtainSimulator:
         if profile.shape[0] != depth.shape[0]:
             raise ValueError(f"batch sizes differ: {depth.shape[0]} depth maps but {profile.shape[0]} profiles")
         depth = validate_depth(depth, dev.camera)
-        profile = profile.to(depth.dtype)
-        theta, deviated = self.execute(profile)
+        # galvo geometry in float64: planners put points exactly at the velocity limit, and float32 rounding
+        # would make such curtains look infeasible
+        theta, deviated = self.execute(profile.double())
         ranges = dev.ray_range_at_laser_angle(theta)  # (B, T), NaN where dark
-        executed = dev.profile_from_ranges(ranges)  # (B, T, 2)
+        executed = dev.profile_from_ranges(ranges).to(depth.dtype)  # (B, T, 2)
         illuminated = torch.isfinite(ranges)
 
         z_curtain = executed[..., 1]  # (B, T) planar depth of each column's curtain
