@@ -15,7 +15,7 @@ from lc_active.geometry.camera import PinholeCamera
 from lc_active.sensors.curtain import CurtainSimulator
 from lc_active.sensors.device import LightCurtainDevice
 from lc_active.sensors.lidar import single_beam_lidar
-from lc_active.sensors.test_scene import box_street_depth
+from lc_active.sensors.analytic_scene import box_street_depth
 
 
 def timed(fn, repeats: int, device: str) -> float:

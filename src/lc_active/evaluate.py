@@ -10,7 +10,6 @@ import os
 from pathlib import Path
 
 import hydra
-import lightning as L
 from omegaconf import DictConfig
 
 from lc_active.train import CONFIG_DIR, build
@@ -25,7 +24,6 @@ def evaluate(cfg: DictConfig) -> dict[str, float]:
         raise FileNotFoundError(
             f"checkpoint {ckpt} does not exist; pass ckpt_path=<run dir>/checkpoints/last.ckpt of a training run"
         )
-    L.seed_everything(cfg.seed, workers=True)
     datamodule, module, trainer = build(cfg)
     trainer.test(module, datamodule=datamodule, ckpt_path=str(ckpt))
     return {k: float(v) for k, v in trainer.callback_metrics.items()}

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import hydra
 import lightning as L
+import torch
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
@@ -41,7 +42,10 @@ def build_loop(cfg: DictConfig, planner_cfg: DictConfig | None = None) -> Active
 
 
 def build(cfg: DictConfig) -> tuple[ActiveDataModule, ActiveDetectorModule, L.Trainer]:
-    """Instantiate the data module, the LightningModule and the trainer from a composed config."""
+    """Seed, set CPU threads, and instantiate the data module, the LightningModule and the trainer."""
+    L.seed_everything(cfg.seed, workers=True)
+    if cfg.get("threads"):
+        torch.set_num_threads(cfg.threads)
     loop = build_loop(cfg)
     datamodule = ActiveDataModule(instantiate(cfg.data), loop, cfg.max_curtains, cfg.generation, cfg.seed)
     module = ActiveDetectorModule(instantiate(cfg.model))
@@ -53,7 +57,6 @@ def build(cfg: DictConfig) -> tuple[ActiveDataModule, ActiveDetectorModule, L.Tr
 
 def train(cfg: DictConfig) -> dict[str, float]:
     """Fit (and test) as configured; returns the trainer's final metrics."""
-    L.seed_everything(cfg.seed, workers=True)
     datamodule, module, trainer = build(cfg)
     if trainer.is_global_zero:
         out = Path(cfg.paths.output_dir)
