@@ -39,9 +39,14 @@ def test_experiment_composes_and_instantiates(name, compose, tmp_path):
     OmegaConf.to_yaml(cfg, resolve=True)
 
 
-def test_baselines_train_with_one_curtain(compose, tmp_path):
-    cfg = compose(["+experiment=synthetic_random"], tmp_path)
-    assert cfg.max_curtains == 1 and cfg.planner._target_.endswith("RandomFrontoparallel") or "random" in cfg.planner._target_.lower()
+BASELINES = ["random", "fixed_15", "fixed_30", "fixed_45", "greedy_random", "greedy_minvel", "frontoparallel_uncertainty"]
+
+
+@pytest.mark.parametrize("planner", BASELINES)
+def test_baseline_experiments_train_and_evaluate_with_their_planner_and_one_curtain(planner, compose, tmp_path):
+    cfg = compose([f"+experiment=synthetic_{planner}"], tmp_path)
+    assert cfg.max_curtains == 1 and cfg.eval_curtains == 1
+    assert cfg.planner == compose([f"planner={planner}"], tmp_path).planner
 
 
 def test_unknown_experiment_lists_the_available_ones(compose, tmp_path):

@@ -164,18 +164,21 @@ class CurtainSimulator:
         """Sequential velocity/acceleration clamp (B, T); only run for infeasible profiles.
 
         The mirror's state is carried column to column, so this is a loop over the T rays with
-        batched (B,) tensor ops. Dark rays (NaN target) hold the mirror still.
+        batched (B,) tensor ops. On dark rays (NaN target) the mirror already turns towards the next lit
+        ray's angle, as it may in ``_within_limits``.
         """
         dev = self.device
         vmax, amax = dev.delta_theta_max, dev.delta2_theta_max
-        first = torch.where(requested, target, torch.zeros_like(target))
-        # start where the first requested ray points, so a curtain never begins "late"
-        idx0 = requested.float().argmax(dim=1, keepdim=True)
-        angle = first.gather(1, idx0).squeeze(1)
+        T = target.shape[1]
+        idx = torch.arange(T, device=target.device).expand_as(target)
+        next_lit = torch.where(requested, idx, torch.full_like(idx, T)).flip(1).cummin(dim=1).values.flip(1)
+        has_next = next_lit < T
+        goals = torch.where(has_next, target.gather(1, next_lit.clamp(max=T - 1)), torch.zeros_like(target))
+        angle = goals[:, 0]  # start where the first lit ray points, so a curtain never begins "late"
         velocity = torch.zeros_like(angle)
         out = []
-        for t in range(target.shape[1]):
-            goal = torch.where(requested[:, t], target[:, t], angle)
+        for t in range(T):
+            goal = torch.where(has_next[:, t], goals[:, t], angle)
             v_lo, v_hi = torch.full_like(angle, -vmax), torch.full_like(angle, vmax)
             if amax is not None and t > 0:
                 v_lo = torch.maximum(v_lo, velocity - amax)
