@@ -1,0 +1,2 @@
+- +experiment=synthetic_fixed_15
+- trainer.max_steps=1000

@@ -1,0 +1,2 @@
+- +experiment=synthetic_frontoparallel_uncertainty
+- trainer.max_steps=1000

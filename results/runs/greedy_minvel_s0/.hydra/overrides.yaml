@@ -1,0 +1,2 @@
+- +experiment=synthetic_greedy_minvel
+- trainer.max_steps=1000

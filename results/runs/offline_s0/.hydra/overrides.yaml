@@ -1,0 +1,2 @@
+- +experiment=synthetic_offline
+- trainer.max_steps=1000

@@ -1,0 +1,2 @@
+- +experiment=synthetic_random
+- trainer.max_steps=1000
