@@ -2,8 +2,19 @@ import os
 from pathlib import Path
 
 import pytest
+import torch
 
 os.environ.setdefault("WANDB_MODE", "disabled")
+
+
+@pytest.fixture(autouse=True)
+def _one_torch_thread():
+    """Tests use small tensors: extra intra-op threads only contend for the cores (and thrash when the
+    machine is shared), so every test runs with one torch thread."""
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
 
 
 def compose_config(overrides: list[str], output_dir: Path, config_name: str = "train"):

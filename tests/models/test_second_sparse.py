@@ -7,15 +7,6 @@ from lc_active.models.second import SECOND, spconv_compat
 from lc_active.models.second.spconv_compat import spconv
 
 
-@pytest.fixture(autouse=True)
-def one_thread():
-    """Two OpenMP threads contending with other processes on this shared 2-core machine are ~10x slower."""
-    n = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(n)
-
-
 def _tiny_sparse_net(dtype=torch.float32):
     torch.manual_seed(0)
     net = spconv.SparseSequential(

@@ -13,15 +13,6 @@ from lc_active.planning.graph import node_ranges
 from lc_active.sensors.device import LightCurtainDevice
 
 
-@pytest.fixture(autouse=True)
-def _one_thread():
-    """Tiny tensors: intra-op threads only add contention on a shared machine."""
-    before = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(before)
-
-
 def make_tiny_device(T, N, seed, accel=False, fov_deg=None, r_min=2.0, r_max=12.0):
     """A small camera (T rays) and a laser whose limits admit many but not all transitions.
 

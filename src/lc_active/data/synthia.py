@@ -120,15 +120,4 @@ class SynthiaDataset(Dataset):
 
     def __getitem__(self, index: int) -> Scene:
         fid, depth_png, label = self.items[index]
-        lab = self.read_labels(label)
-        return Scene(
-            depth=read_synthia_depth(depth_png, self.camera),
-            camera=self.camera,
-            boxes=lab.boxes,
-            names=list(lab.names),
-            bbox2d=lab.bbox2d,
-            truncated=lab.truncated,
-            occluded=lab.occluded,
-            alpha=lab.alpha,
-            frame_id=fid,
-        )
+        return self.read_labels(label).scene(read_synthia_depth(depth_png, self.camera), self.camera, fid)

@@ -173,6 +173,13 @@ class _Labels:
         self.occluded = torch.as_tensor(occluded, dtype=torch.int64).reshape(m)
         self.alpha = torch.tensor(alpha, dtype=torch.float32).reshape(m)
 
+    def scene(self, depth: torch.Tensor, camera: PinholeCamera, frame_id: str) -> Scene:
+        """The :class:`Scene` of these objects with their depth map."""
+        return Scene(
+            depth=depth, camera=camera, boxes=self.boxes, names=list(self.names), bbox2d=self.bbox2d,
+            truncated=self.truncated, occluded=self.occluded, alpha=self.alpha, frame_id=frame_id,
+        )
+
 
 def _empty_labels() -> _Labels:
     return _Labels([], [], [], [], [], [], [], [])
@@ -252,17 +259,7 @@ class VKittiDataset(Dataset):
 
     def __getitem__(self, index: int) -> Scene:
         frame_id, png, lab = self.items[index]
-        return Scene(
-            depth=read_depth_png_cm(png, self.camera),
-            camera=self.camera,
-            boxes=lab.boxes,
-            names=list(lab.names),
-            bbox2d=lab.bbox2d,
-            truncated=lab.truncated,
-            occluded=lab.occluded,
-            alpha=lab.alpha,
-            frame_id=frame_id,
-        )
+        return lab.scene(read_depth_png_cm(png, self.camera), self.camera, frame_id)
 
 
 class VKitti2Dataset(Dataset):
@@ -378,15 +375,5 @@ class VKitti2Dataset(Dataset):
 
     def __getitem__(self, index: int) -> Scene:
         frame_id, png, camera, lab = self.items[index]
-        return Scene(
-            depth=read_depth_png_cm(png, camera),
-            camera=camera,
-            boxes=lab.boxes,
-            names=list(lab.names),
-            bbox2d=lab.bbox2d,
-            truncated=lab.truncated,
-            occluded=lab.occluded,
-            alpha=lab.alpha,
-            frame_id=frame_id,
-        )
+        return lab.scene(read_depth_png_cm(png, camera), camera, frame_id)
 
