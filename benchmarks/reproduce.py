@@ -72,6 +72,10 @@ def jobs(seeds: list[int], steps: int) -> dict[str, list[str]]:
     out.update({f"{b}_s0": [f"+experiment=synthetic_{b}", *common] for b in BASELINES})
     out["sb_only_s0"] = ["+experiment=synthetic_sb_only", *common]
     out["offline_s0"] = ["+experiment=synthetic_offline", *common]
+    # the investigation: a 4x coarser single beam (1.6 deg) leaves more to find for the curtains
+    sparse = ["lidar.azimuth_resolution_deg=1.6", *common]
+    out["sparse_dp3_s0"] = ["+experiment=synthetic_3curtains", "eval_curtains=3", *sparse]
+    out["sparse_sb_only_s0"] = ["+experiment=synthetic_sb_only", "eval_curtains=3", *sparse]
     return out
 
 
@@ -200,6 +204,15 @@ def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, i
     lines += ["## Claims", ""]
     for claim, held, numbers in claims:
         lines.append(f"- **{claim}**: {'holds' if held else 'does NOT hold'} here. {numbers}.")
+    sparse = [runs / f"sparse_{n}_s0" / "sweep_test.csv" for n in ("dp3", "sb_only")]
+    if all(p.exists() for p in sparse):
+        dp_s, sb_s = (read_sweep(p) for p in sparse)
+        lines += ["", "## Investigation: a sparser first look (single beam at 1.6 deg instead of 0.4 deg)", "",
+                  "| curtains | 3-curtain model 3D@0.5 | single-beam-only model 3D@0.5 | 3-curtain model 3D@0.7 | single-beam-only model 3D@0.7 |",
+                  "|---|---|---|---|---|"]
+        for k in range(len(dp_s)):
+            lines.append(f"| {k} | {dp_s[k]['3d/moderate/iou0.5/R11']:.1f} | {sb_s[k]['3d/moderate/iou0.5/R11']:.1f} | "
+                         f"{dp_s[k]['3d/moderate/iou0.7/R11']:.1f} | {sb_s[k]['3d/moderate/iou0.7/R11']:.1f} |")
     diagnostics = out / "curtain_diagnostics.txt"
     if diagnostics.exists():
         lines += ["", "## Investigation: where the curtains land", "",

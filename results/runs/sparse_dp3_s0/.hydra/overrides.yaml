@@ -1,0 +1,4 @@
+- +experiment=synthetic_3curtains
+- eval_curtains=3
+- lidar.azimuth_resolution_deg=1.6
+- trainer.max_steps=1000
