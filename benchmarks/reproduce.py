@@ -27,9 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 HEAD = ("3d/moderate/iou0.5/R11", "3d/moderate/iou0.7/R11", "bev/moderate/iou0.5/R11", "bev/moderate/iou0.7/R11")
 BASELINES = ("random", "fixed_15", "fixed_30", "fixed_45", "greedy_random", "greedy_minvel", "frontoparallel_uncertainty")
-PAPER_VKITTI = {  # paper Table 1 (Virtual KITTI, 3D AP@0.5 / BEV AP@0.5, moderate, AP11): after 0..3 curtains
-    "3d/moderate/iou0.5/R11": [39.9, 58.0, 60.9, 68.5],
-}
+PAPER_VKITTI_3D05 = (39.9, 58.0, 60.9, 68.5)  # paper Table 1: Virtual KITTI 3D AP@0.5 after 0..3 curtains
 
 
 INVESTIGATION = """What the numbers say about each failed claim (scale, data or bug):
@@ -146,7 +144,7 @@ def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, i
         ap = [mean_std([m[k][key] for m in main])[0] for k in range(K)]
         spread = max(mean_std([m[k][key] for m in main])[1] for k in range(K))
         claims.append(("1. one curtain improves markedly over the single beam; each further curtain helps (k ≤ 3)",
-                       ap[1] > ap[0] + spread and ap[3] >= ap[1], f"3D AP@0.5 after 0/1/2/3 curtains: {ap[0]:.1f} / {ap[1]:.1f} / {ap[2]:.1f} / {ap[3]:.1f} (paper, VKITTI: 39.9 / 58.0 / 60.9 / 68.5)"))
+                       ap[1] > ap[0] + spread and ap[3] >= ap[1], f"3D AP@0.5 after 0/1/2/3 curtains: {ap[0]:.1f} / {ap[1]:.1f} / {ap[2]:.1f} / {ap[3]:.1f} (paper, VKITTI: {' / '.join(map(str, PAPER_VKITTI_3D05))})"))
         claims.append(("2. the 3-curtain model keeps improving up to 10 curtains", ap[-1] >= ap[3],
                        f"3D AP@0.5 after 3 / 10 curtains: {ap[3]:.1f} / {ap[-1]:.1f}"))
         lines += [f"Seed-to-seed spread: the largest std of 3D AP@0.5 over the {len(main)} seeds is {spread:.1f} points.", ""]

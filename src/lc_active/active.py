@@ -110,7 +110,8 @@ class ActivePerception:
         timings[stage] = timings.get(stage, 0.0) + time.perf_counter() - start
 
     def initial_points(self, depth: torch.Tensor, camera) -> torch.Tensor:
-        """(P, 5) ego-frame LiDAR points for depth maps (B, H, W)."""
+        """(P, 5) ego-frame LiDAR points for depth maps (B, H, W) seen by ``camera`` (checked against the device)."""
+        self.check_camera(camera)
         pts = self.lidar(depth, camera)
         return torch.cat((pts[:, :1], cam_to_ego(pts[:, 1:])), dim=1)
 
@@ -142,7 +143,6 @@ class ActivePerception:
             K_max + 1 ``Step`` records; ``steps[k].points`` is the cloud after k curtains, and for per-sample
             counts ``steps[-1].points`` holds, for every sample b, its cloud after exactly k_b curtains.
         """
-        self.check_camera(camera)
         planner = planner or self.planner
         noise = self.noise if noise == "default" else noise
         batch = depth.shape[0]

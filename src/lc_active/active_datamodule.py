@@ -121,6 +121,5 @@ class ActiveDataModule(L.LightningDataModule):
             self.curtains_generated += int(counts.sum())
         else:
             counts = torch.zeros(len(scenes), dtype=torch.long, device=scenes.depth.device)
-            self.loop.check_camera(scenes.camera)
             points = self.loop.initial_points(scenes.depth, scenes.camera)
         return ActiveBatch(scenes, points, counts)

@@ -4,7 +4,7 @@ On every validation / test batch the callback runs the active-perception loop wi
 detector for K curtains and converts the detections of each step to KITTI annotations. At the end of the
 epoch the annotations of all ranks are gathered (each frame exactly once, by frame id, so padding added by
 a distributed sampler is not counted twice), evaluated per step and logged as
-``{stage}/{name}/k{k}/{metric}/{difficulty}/iou{thr}/{R11|R40}``. Rank zero also writes
+``{stage}/{name}/k{k}/{metric}/{difficulty}/iou{thr}/{R11|R40}`` by rank zero, which alone evaluates and writes
 ``{name}_{stage}.csv`` (one row per k), ``{name}_{stage}.md`` (the paper-style table) and
 ``{name}_{stage}.png`` (AP vs number of curtains) into the output directory.
 """
@@ -106,9 +106,9 @@ class CurtainSweep(L.Callback):
 
     # ------------------------------------------------------------------ evaluation
     def _finish(self, trainer, pl_module, stage: str) -> None:
-        records = gather_unique(self._records)
+        records = gather_unique(self._records)  # a collective: every rank takes part
         self._records = []
-        if not records:
+        if not records or not trainer.is_global_zero:
             return
         gts = [gt for _, (gt, _) in records]
         per_step = []
@@ -118,8 +118,7 @@ class CurtainSweep(L.Callback):
         for k, res in enumerate(per_step):
             for key in HEADLINE:
                 pl_module.log(f"{stage}/{self.name}/k{k}/{key}", res[key], rank_zero_only=True)
-        if trainer.is_global_zero:
-            self._write(trainer, stage, per_step, len(records))
+        self._write(trainer, stage, per_step, len(records))
 
     def _write(self, trainer, stage: str, per_step: list[dict[str, float]], num_frames: int) -> None:
         out = output_dir(trainer)

@@ -26,7 +26,7 @@ __all__ = ["Timing", "cumulative_stage_times"]
 def cumulative_stage_times(steps) -> list[dict[str, float]]:
     """Per k = 0..K, seconds per stage spent to obtain the detections after k curtains."""
     out, acc = [], {s: 0.0 for s in STAGES}
-    for k, step in enumerate(steps):
+    for step in steps:
         acc["lidar"] += step.timings.get("lidar", 0.0)
         acc["detector"] += step.timings.get("detector", 0.0)
         out.append(dict(acc))

@@ -235,14 +235,11 @@ class _BlockSampler:
 
     def sample(self, ext_t: torch.Tensor) -> torch.Tensor:
         """Extended maps transposed (M + 2, B) float64 -> node values (L, N, B)."""
-        out = ext_t[self.index[0]]
         if self.index.shape[0] == 1:  # nearest: weights are 1
-            return out
-        for k in range(self.index.shape[0]):
-            w = self.weight[k].unsqueeze(-1)
-            term = torch.where(w > 0, (out if k == 0 else ext_t[self.index[k]]) * w, 0.0)  # -inf of weight 0 adds 0
-            total = term if k == 0 else total + term
-        return total
+            return ext_t[self.index[0]]
+        weights = self.weight.unsqueeze(-1)  # (K, L, N, 1)
+        terms = torch.where(weights > 0, ext_t[self.index] * weights, 0.0)  # -inf of weight 0 adds 0
+        return terms.sum(0)
 
     def path(self, ext: torch.Tensor, nodes: torch.Tensor) -> torch.Tensor:
         """Values (B, L) float64 of the chosen nodes (B, L) from extended maps (B, M + 2)."""

@@ -30,7 +30,6 @@ Depth maps: planar depth in metres. ``+inf``, values ``<= 0`` and the Virtual KI
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import torch
@@ -190,6 +189,15 @@ class CurtainSimulator:
         return torch.stack(out, dim=1)
 
     # ------------------------------------------------------------------ rendering
+    def slope_bounds(self, z_curtain: torch.Tensor, height_limit: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+        """Pixel-ray slopes y/z (top, bottom) whose curtain point at planar depth ``z_curtain`` lies within the
+        curtain's vertical extent and, with ``height_limit``, at most ``max_height_m`` above the camera."""
+        extent = self.device.vertical_extent_m
+        top = -extent / z_curtain
+        if height_limit:
+            top = torch.maximum(top, -self.max_height_m / z_curtain)
+        return top, extent / z_curtain
+
     def __call__(self, depth: torch.Tensor, profile: torch.Tensor) -> CurtainReturns:
         """Simulate B curtains.
 
@@ -219,14 +227,12 @@ class CurtainSimulator:
         depth_hi = z_curtain + keep_frac * (z_far - z_curtain)
         # vertical extent and height limit, as bounds on the pixel ray's slope y/z per column
         row_slope = (torch.arange(depth.shape[1], device=depth.device, dtype=depth.dtype) + 0.5 - dev.camera.cy) / dev.camera.fy
-        top = -dev.vertical_extent_m / z_curtain
-        if self.return_position == "curtain":
-            top = torch.maximum(top, -self.max_height_m / z_curtain)
+        top, bottom = self.slope_bounds(z_curtain, height_limit=self.return_position == "curtain")
         keep = (
             (depth >= depth_lo.unsqueeze(1))
             & (depth <= depth_hi.unsqueeze(1))
             & (row_slope.view(1, -1, 1) >= top.unsqueeze(1))
-            & (row_slope.view(1, -1, 1) <= (dev.vertical_extent_m / z_curtain).unsqueeze(1))
+            & (row_slope.view(1, -1, 1) <= bottom.unsqueeze(1))
         )  # (B, H, W); NaN bounds on dark rays compare False
         if self.return_position == "scene":
             keep &= row_slope.view(1, -1, 1) * depth >= -self.max_height_m

@@ -110,8 +110,7 @@ class CurtainNoise:
         u = _sample_columns(lit, rand)
         executed = returns.executed_profile[b, u]  # (F, 2)
         zc = executed[:, 1]
-        slope_lo = torch.maximum(-dev.vertical_extent_m / zc, -simulator.max_height_m / zc)
-        slope_hi = dev.vertical_extent_m / zc
+        slope_lo, slope_hi = simulator.slope_bounds(zc)
         row_lo = (slope_lo * cam.fy + cam.cy - 0.5).ceil().clamp(0, cam.height - 1)
         row_hi = (slope_hi * cam.fy + cam.cy - 0.5).floor().clamp(0, cam.height - 1)
         v = (row_lo + rand(total) * (row_hi - row_lo + 1)).floor().clamp(max=cam.height - 1).long()
