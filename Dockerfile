@@ -50,6 +50,12 @@ ENV PIP_DISABLE_PIP_VERSION_CHECK=1 \
     PYTHONUNBUFFERED=1 \
     VIRTUAL_ENV=/opt/venv \
     PATH=/opt/venv/bin:$PATH
+# a C compiler for the planner's CPU kernel (lc_active.planning.native; without one the DP falls back to
+# the slower TorchScript recursion)
+# hadolint ignore=DL3008
+RUN apt-get update \
+    && apt-get install -y --no-install-recommends gcc libc6-dev \
+    && rm -rf /var/lib/apt/lists/*
 RUN python -m venv "$VIRTUAL_ENV" \
     && pip install --no-cache-dir "torch==${TORCH_VERSION}" --index-url https://download.pytorch.org/whl/cpu \
     && pip install --no-cache-dir "spconv==${SPCONV_VERSION}"

@@ -1,7 +1,8 @@
 """Planner speed at Virtual KITTI size (T = 1242 camera rays, N = 80 nodes per ray).
 
 Prints, measured in one run: graph build time, ms per plan of the DP and the acceleration-limited DP at
-batch 1, 8, 32, next to a plain dense O(T N^2) numpy DP (the original algorithm: N x N transition
+batch 1, 8, 32 (with the compiled CPU kernel and with the TorchScript recursion), next to a plain dense
+O(T N^2) numpy DP (the original algorithm: N x N transition
 matrices per ray pair, float-equality tie-break) as the yardstick; on CUDA also plans per second at
 batch 1, 32, 256. Planning time includes sampling the utility map at the nodes.
 
@@ -11,6 +12,7 @@ batch 1, 32, 256. Planning time includes sampling the utility map at the nodes.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -18,6 +20,7 @@ import torch
 
 from lc_active.geometry.bev import BevGrid
 from lc_active.geometry.camera import PinholeCamera
+from lc_active.planning import native
 from lc_active.planning.dp import AccelDPPlanner, DPPlanner
 from lc_active.planning.graph import ConstraintGraph
 from lc_active.sensors.device import LightCurtainDevice
@@ -95,13 +98,18 @@ def main() -> None:
 
     targets = {("dp", 1): 8.5, ("dp", 32): 0.5, ("accel", 32): 1.7}
     batches = (1, 32, 256) if dev.type == "cuda" else (1, 8, 32)
-    for name, planner in (("dp", dp), ("accel", accel)):
-        for b in batches:
-            t = timed(lambda: planner.plan(maps[:b], GRID), args.repeats, sync)
-            target = targets.get((name, b)) if dev.type == "cpu" else None
-            note = f"  (target <= {target} ms/plan)" if target else ""
-            print(f"{name:5s} batch {b:3d}: {t / b * 1e3:8.2f} ms/plan  {b / t:9.1f} plans/s  "
-                  f"{dense / (t / b):6.1f}x the dense numpy DP{note}")
+    # on CPU: the compiled kernel (planning.native, the default) and the TorchScript recursion it replaces
+    backends = ("native", "torch") if dev.type == "cpu" and native.kernel() is not None else ("torch",)
+    for backend in backends:
+        os.environ["LC_ACTIVE_NATIVE"] = "1" if backend == "native" else "0"
+        for name, planner in (("dp", dp), ("accel", accel)):
+            for b in batches:
+                t = timed(lambda: planner.plan(maps[:b], GRID), args.repeats, sync)
+                target = targets.get((name, b)) if dev.type == "cpu" and backend == "native" else None
+                note = f"  (target <= {target} ms/plan)" if target else ""
+                print(f"{name:5s} {backend:6s} batch {b:3d}: {t / b * 1e3:8.2f} ms/plan  {b / t:9.1f} plans/s  "
+                      f"{dense / (t / b):6.1f}x the dense numpy DP{note}")
+    os.environ.pop("LC_ACTIVE_NATIVE")
 
 
 if __name__ == "__main__":

@@ -89,6 +89,13 @@ def brute_force(planner, utilities, accel=False):
     return out
 
 
+@pytest.fixture(params=["native", "torch"])
+def backend(request, monkeypatch):
+    """Run a test with the compiled CPU kernel and with the TorchScript recursion."""
+    monkeypatch.setenv("LC_ACTIVE_NATIVE", "1" if request.param == "native" else "0")
+    return request.param
+
+
 @pytest.fixture
 def tiny():
     """Helpers: (make_tiny_device, tiny_utilities, brute_force)."""

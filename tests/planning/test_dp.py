@@ -1,9 +1,12 @@
 import itertools
+import os
+import shutil
 
 import pytest
 import torch
 
 from lc_active.geometry.bev import BevGrid
+from lc_active.planning import native
 from lc_active.planning.dp import AccelDPPlanner, DPPlanner, quantise_utilities
 from lc_active.planning.graph import InfeasibleCurtainError, plan_feasibility
 
@@ -52,14 +55,15 @@ def _check_against_brute_force(planner, utilities, reference):
 
 
 @pytest.mark.parametrize("T,N", SIZES)
-def test_dp_matches_brute_force(tiny, T, N):
-    """4 random devices x 2 utility kinds x 4 maps per size; infeasible maps must raise."""
+def test_dp_matches_brute_force(tiny, backend, T, N):
+    """4 random devices x 2 utility kinds x (4 or 17) maps per size (17: the native kernel's vector loop);
+    infeasible maps must raise."""
     make_device, make_utilities, brute_force = tiny
     checked = 0
     for seed in range(4):
         planner = DPPlanner(make_device(T, N, seed), n_nodes=N, r_min=2.0, r_max=12.0)
-        for kind in ("ties", "float"):
-            u = make_utilities(4, T, N, seed, kind)
+        for kind, batch in (("ties", 17), ("float", 4)):
+            u = make_utilities(batch, T, N, seed, kind)
             checked += _check_against_brute_force(planner, u, brute_force(planner, u))
     assert checked >= 8  # most maps admit a curtain
 
@@ -121,13 +125,13 @@ def test_infeasible_raises_clearly(tiny):
 
 
 @pytest.mark.parametrize("T,N", [(T, N) for T in (3, 4, 6) for N in (3, 5)])
-def test_accel_matches_brute_force(tiny, T, N):
+def test_accel_matches_brute_force(tiny, backend, T, N):
     make_device, make_utilities, brute_force = tiny
     checked = 0
     for seed in range(4):
         planner = AccelDPPlanner(make_device(T, N, seed, accel=True), n_nodes=N, r_min=2.0, r_max=12.0)
-        for kind in ("ties", "float"):
-            u = make_utilities(3, T, N, seed, kind)
+        for kind, batch in (("ties", 17), ("float", 3)):
+            u = make_utilities(batch, T, N, seed, kind)
             checked += _check_against_brute_force(planner, u, brute_force(planner, u, accel=True))
     assert checked >= 4
 
@@ -156,7 +160,7 @@ def test_vkitti_scale_plans_are_feasible(vkitti_device):
 
 @pytest.mark.parametrize("interpolation", ["nearest", "bilinear"])
 @pytest.mark.parametrize("cls", [DPPlanner, AccelDPPlanner])
-def test_plan_from_map_equals_plan_from_node_utilities(tiny, cls, interpolation):
+def test_plan_from_map_equals_plan_from_node_utilities(tiny, backend, cls, interpolation):
     """The fused map -> keys path gives the same curtain as sampling utilities first."""
     device = tiny[0](6, 5, 5, accel=cls is AccelDPPlanner, fov_deg=110.0)
     planner = cls(device, n_nodes=5, r_min=2.0, r_max=12.0, interpolation=interpolation)
@@ -172,3 +176,35 @@ def test_plan_from_map_equals_plan_from_node_utilities(tiny, cls, interpolation)
     if interpolation == "nearest":
         assert torch.equal(plan.node_indices, reference.node_indices)
     assert torch.allclose(plan.objective, reference.objective)
+
+
+@pytest.mark.parametrize("batch", [1, 5, 16, 21])
+def test_native_kernel_and_torch_recursion_give_the_same_plans(vkitti_device, monkeypatch, batch):
+    """Full-size graph, maps with many exact ties and a forbidden patch: identical curtains from both
+    backends, for both planners (batches below and above the kernel's vector threshold)."""
+    if native.kernel() is None:
+        pytest.skip("no C compiler: the native kernel is not available")
+    grid = BevGrid(-40.0, 0.0, 80 / 199, 70.4 / 175, 200, 176)
+    maps = torch.randint(0, 4, (batch, 200, 176), generator=torch.Generator().manual_seed(batch)).float() / 3
+    maps[:, 90:110, 20:40] = float("-inf")
+    for planner in (DPPlanner(vkitti_device), AccelDPPlanner(vkitti_device), DPPlanner(vkitti_device, interpolation="bilinear")):
+        fast = planner.plan(maps, grid)
+        monkeypatch.setenv("LC_ACTIVE_NATIVE", "0")
+        slow = planner.plan(maps, grid)
+        monkeypatch.setenv("LC_ACTIVE_NATIVE", "1")
+        assert torch.equal(fast.node_indices, slow.node_indices)
+        assert torch.equal(fast.objective, slow.objective) and torch.equal(fast.feasible, slow.feasible)
+
+
+def test_native_kernel_builds_here_and_falls_back_without_a_compiler(monkeypatch, tmp_path):
+    if shutil.which(os.environ.get("CC", "cc")) is None:
+        pytest.skip("no C compiler on this machine")
+    assert native.kernel() is not None  # CI must exercise the compiled path
+    monkeypatch.setenv("LC_ACTIVE_CACHE", str(tmp_path))
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
+    native._load.cache_clear()
+    try:
+        with pytest.warns(UserWarning, match="TorchScript DP"):
+            assert native.kernel() is None
+    finally:
+        native._load.cache_clear()

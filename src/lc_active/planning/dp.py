@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import torch
 
 from lc_active.geometry.bev import BevGrid
+from lc_active.planning import native
 from lc_active.planning.graph import ConstraintGraph, InfeasibleCurtainError, Plan, Planner, _first_and_count, node_ranges
 from lc_active.planning.utilities import INTERPOLATIONS, NodeLookup, node_lookup, node_utilities
 from lc_active.sensors.device import LightCurtainDevice
@@ -83,6 +84,8 @@ class _Tables:
     Attributes:
         index: (L-1, W*S) long, flattened window: state of layer l+1 in slot w of state s (pad S).
         cost: (L-1, W*S, 1) float64, integer transition cost minus the slot code ``(W-1-w) / P``.
+        first, count: (L-1, S) long, the first successor and the number of successors of every state, and
+        edge: (L-1, S, W) float64, the integer transition cost alone (the native kernel's layout).
         last_slot: (L-1, S, 1) float64, ``first successor + W - 1`` of every state.
         width, code_base: W and P (the power of two >= W that scales the slot code).
         levels: R, smoothness levels per transition; scale = R (L - 1) + 1.
@@ -90,6 +93,9 @@ class _Tables:
 
     index: torch.Tensor
     cost: torch.Tensor
+    first: torch.Tensor
+    count: torch.Tensor
+    edge: torch.Tensor
     last_slot: torch.Tensor
     width: int
     code_base: int
@@ -107,25 +113,33 @@ def _tables(window: torch.Tensor, first: torch.Tensor, dtheta2: torch.Tensor | N
     code_base = 1 << max(0, (W - 1).bit_length())
     levels = _smoothness_levels(L1 + 1, utility_tol, code_base)
     slot = torch.arange(W, device=window.device, dtype=torch.float64).view(1, W, 1)
-    cost = -(W - 1 - slot) / code_base
+    edge = torch.zeros(L1, W, S, dtype=torch.float64, device=window.device)
     if dtheta2 is not None:
-        cost = cost + torch.round(dtheta2 * (levels / dtheta_max**2))
-    cost = cost.expand(L1, W, S).reshape(L1, W * S, 1).contiguous()
+        edge = torch.round(dtheta2 * (levels / dtheta_max**2))
+    cost = (edge - (W - 1 - slot) / code_base).reshape(L1, W * S, 1).contiguous()
     last_slot = (first + (W - 1)).to(torch.float64).unsqueeze(-1)
-    return _Tables(window.reshape(L1, W * S), cost, last_slot, W, code_base, levels)
+    count = (window != S).sum(1)
+    first = torch.where(count > 0, first, 0).contiguous()
+    return _Tables(window.reshape(L1, W * S).contiguous(), cost, first, count, edge.transpose(1, 2).contiguous(),
+                   last_slot, W, code_base, levels)
 
 
-def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
+def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tensor | None = None,
+            own: torch.Tensor | None = None, init: torch.Tensor | None = None) -> torch.Tensor:
     """Maximise the lexicographic key over a layered graph (backward pass, then forward trace).
 
-    ``K_l(s) = reward(l)[s] + max_w (K_{l+1}(window[l, w, s]) - cost[l, w, s])``. The slot code in
+    ``K_l(s) = reward_l(s) + max_w (K_{l+1}(window[l, w, s]) - edge[l, w, s])`` with ``reward_l(s) =
+    rewards[l, src[l, s]] - own[l, s]`` (``src`` None: the identity; ``own`` None: 0). On CPU the recursion
+    runs in the compiled kernel of ``planning.native``; otherwise in torch ops, where the slot code in
     ``cost`` is a fraction ``(W-1-w)/P`` (exact, P a power of two) below the integer key, so one amax
-    yields both the best key (its floor) and the arg-max slot (its fraction; lowest slot on equal keys).
+    yields both the best key (its floor) and the arg-max slot (its fraction). Both pick the lowest slot
+    among exactly equal keys, so they return the same path.
 
     Args:
-        tables: static inputs; reward: (L, S, B) float64 integer keys (-inf forbidden), or a callable
-            l -> (S, B) computing them layer by layer.
-        batch: B.
+        tables: static inputs; rewards: (L', R, B) float64 integer node keys (-inf forbidden), one table
+            per layer (L' > L1) or one for all layers (L' = 1).
+        batch: B. src, own: (L1, S) long / float64, or None.
+        init: (S, B) keys of the last layer L1, or None for ``reward_{L1}`` (then src must be None).
     Returns:
         (B, L) long, the chosen state of every layer.
     Raises:
@@ -134,25 +148,19 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
     L1, S = tables.last_slot.shape[:2]
     dev = tables.index.device
     keys = torch.full((S + 1, batch), float("-inf"), dtype=torch.float64, device=dev)  # row S: pad
-    best = torch.empty(L1, S, batch, dtype=torch.float64, device=dev)  # amax per layer, slot code included
-    W = tables.width
     head = keys[:S]
-    if isinstance(reward, torch.Tensor):  # (L, S, B): the whole recursion runs in TorchScript
-        _backward_pass(keys, best, tables.index, tables.cost, reward, W)
+    head.copy_(rewards[L1] if init is None else init)
+    lib = native.kernel() if dev.type == "cpu" else None
+    if lib is not None:
+        slots = native.backward(lib, keys, tables.first, tables.count, tables.edge, rewards, src, own)
     else:
-        keys[:S] = reward(L1)
-        # views made once: per-ray Python overhead matters at T = 1242
-        views = list(zip(tables.index.unbind(0), tables.cost.unbind(0), best.unbind(0)))
-        for l in range(L1 - 1, -1, -1):
-            index, cost, out = views[l]
-            cand = torch.index_select(keys, 0, index)  # (W*S, B)
-            if W == 1:
-                torch.sub(cand, cost, out=out)
-            else:
-                cand.sub_(cost)
-                torch.amax(cand.view(W, S, batch), 0, out=out)
-            torch.floor(out, out=head)
-            head.add_(reward(l))
+        best = torch.empty(L1, S, batch, dtype=torch.float64, device=dev)  # amax per layer, slot code included
+        if own is None:
+            if src is not None:  # one gather up front: two fewer ops per layer
+                rewards = rewards[0][src[:L1]] if rewards.shape[0] == 1 else torch.gather(rewards[:L1], 1, src[:L1, :, None].expand(-1, -1, batch))
+            _backward_pass(keys, best, tables.index, tables.cost, rewards, tables.width)
+        else:  # per layer, so that the (L1, S, B) state rewards are never materialised
+            _backward_pass_gathered(keys, best, tables.index, tables.cost, rewards, src, own, tables.width)
     top, start = head.max(0)
     dead = top == float("-inf")
     if dead.any():
@@ -160,6 +168,8 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
             f"no curtain satisfies the device's limits through nodes of finite utility for map(s) "
             f"{dead.nonzero().flatten().tolist()} (nodes outside the laser FOV or with utility -inf are forbidden)"
         )
+    if lib is not None:
+        return native.trace(lib, tables.first, slots, start)
     # decode every slot at once: successor = first + W - 1 - P * code (exact); dead states (-inf) give NaN,
     # mapped to 0, and the trace never visits them
     nxt = torch.floor(best).sub_(best).mul_(tables.code_base).add_(tables.last_slot).nan_to_num_(0.0).long()
@@ -168,14 +178,13 @@ def _lex_dp(tables: _Tables, reward, batch: int) -> torch.Tensor:
 
 @torch.jit.script
 def _backward_pass(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, cost: torch.Tensor, rewards: torch.Tensor, width: int) -> None:
-    """The backward recursion of ``_lex_dp`` for rewards given as one tensor (L, S, B), in place.
+    """The torch backward recursion of ``_lex_dp`` (rewards (L, S, B) of the states themselves), in place.
 
-    TorchScript removes the Python interpreter from the per-ray loop (about 2.5x faster at batch 1 on CPU);
-    the ops are the same as in the Python branch of ``_lex_dp``.
+    TorchScript removes the Python interpreter from the per-ray loop (about 2.5x faster at batch 1 on CPU
+    than plain Python); one ray costs five tensor ops: gather, subtract, amax, floor, add.
     """
     num_layers, states, batch = best.shape
     head = keys[:states]
-    head.copy_(rewards[num_layers])
     for i in range(num_layers):
         layer = num_layers - 1 - i
         cand = torch.index_select(keys, 0, index[layer])  # (W*S, B)
@@ -187,6 +196,25 @@ def _backward_pass(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, 
             torch.amax(cand.view(width, states, batch), 0, out=out)
         torch.floor(out, out=head)
         head.add_(rewards[layer])
+
+
+@torch.jit.script
+def _backward_pass_gathered(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, cost: torch.Tensor,
+                            rewards: torch.Tensor, src: torch.Tensor, own: torch.Tensor, width: int) -> None:
+    """``_backward_pass`` with state rewards ``rewards[l, src[l, s]] - own[l, s]`` gathered per layer
+    (``rewards[0]`` for every layer if it holds one table)."""
+    num_layers, states, batch = best.shape
+    head = keys[:states]
+    shared = rewards.shape[0] == 1
+    for i in range(num_layers):
+        layer = num_layers - 1 - i
+        cand = torch.index_select(keys, 0, index[layer])  # (W*S, B)
+        out = best[layer]
+        cand.sub_(cost[layer])
+        torch.amax(cand.view(width, states, batch), 0, out=out)
+        torch.floor(out, out=head)
+        table = rewards[0] if shared else rewards[layer]
+        head.add_(torch.index_select(table, 0, src[layer]).sub_(own[layer].unsqueeze(-1)))
 
 
 @torch.jit.script
@@ -204,17 +232,18 @@ def _trace(successor: torch.Tensor, start: torch.Tensor) -> torch.Tensor:
 class _BlockSampler:
     """Sampling of maps at the reachable rays' nodes, into the DP's (L, N, B) layout.
 
-    Maps are extended to (M + 2) values per map: the M cells (``i * nz + j``), then ``outside_map`` (slot M)
-    and -inf (slot M + 1, used for nodes outside the laser FOV).
+    Maps are reduced to a compact table of U + 2 values per map (``table``): the U cells that in-FOV nodes
+    sample (``cells``, flat indices ``i * nz + j``), then ``outside_map`` (slot U) and -inf (slot U + 1,
+    used for nodes outside the laser FOV).
 
     Attributes:
-        index: (K, L, N) long into the extended map; weight: (K, L, N) float64 (K = 1 or 4).
-        used: (U,) long, the cells referenced by in-FOV nodes; has_outside: some in-FOV node is off the map.
+        index: (K, L, N) long into the compact table; weight: (K, L, N) float64 (K = 1 or 4).
+        cells: (U,) long; has_outside: some in-FOV node is off the map.
     """
 
     index: torch.Tensor
     weight: torch.Tensor
-    used: torch.Tensor
+    cells: torch.Tensor
     has_outside: bool
 
     @classmethod
@@ -230,19 +259,29 @@ class _BlockSampler:
         plain = inside & block.in_fov
         index = torch.where(plain, index, special)
         weight = torch.where(plain, weight, first.to(torch.float64))
-        used = torch.unique(index[(weight > 0) & plain])
-        return cls(index, weight, used, bool((block.in_fov & ~inside).any()))
+        cells = torch.unique(index[(weight > 0) & plain])
+        U = cells.numel()
+        compact = torch.full((M + 2,), U, dtype=torch.long, device=index.device)  # unsampled cells: weight 0
+        compact[cells] = torch.arange(U, device=index.device)
+        compact[M + 1] = U + 1
+        return cls(compact[index], weight, cells, bool((block.in_fov & ~inside).any()))
 
-    def sample(self, ext_t: torch.Tensor) -> torch.Tensor:
-        """Extended maps transposed (M + 2, B) float64 -> node values (L, N, B)."""
+    def table(self, maps: torch.Tensor, outside_map: float) -> torch.Tensor:
+        """Maps (B, nx, nz) -> compact tables (B, U + 2) float64."""
+        flat = torch.index_select(maps.flatten(1), 1, self.cells).to(torch.float64)
+        B = flat.shape[0]
+        return torch.cat((flat, flat.new_full((B, 1), outside_map), flat.new_full((B, 1), float("-inf"))), 1)
+
+    def sample(self, table_t: torch.Tensor) -> torch.Tensor:
+        """Compact tables transposed (U + 2, B) float64 -> node values (L, N, B)."""
         if self.index.shape[0] == 1:  # nearest: weights are 1
-            return ext_t[self.index[0]]
+            return torch.index_select(table_t, 0, self.index[0].flatten()).view(*self.index.shape[1:], -1)
         weights = self.weight.unsqueeze(-1)  # (K, L, N, 1)
-        terms = torch.where(weights > 0, ext_t[self.index] * weights, 0.0)  # -inf of weight 0 adds 0
+        terms = torch.where(weights > 0, table_t[self.index] * weights, 0.0)  # -inf of weight 0 adds 0
         return terms.sum(0)
 
     def path(self, ext: torch.Tensor, nodes: torch.Tensor) -> torch.Tensor:
-        """Values (B, L) float64 of the chosen nodes (B, L) from extended maps (B, M + 2)."""
+        """Values (B, L) float64 of the chosen nodes (B, L) from compact tables (B, U + 2)."""
         rays = torch.arange(nodes.shape[1], device=nodes.device)
         total = torch.zeros(nodes.shape, dtype=torch.float64, device=nodes.device)
         for k in range(self.index.shape[0]):
@@ -353,28 +392,35 @@ class GraphPlanner(Planner):
             self._samplers[key] = _BlockSampler.build(grid, block, self.interpolation)
         return self._samplers[key]
 
-    def _map_keys(self, utilities_map: torch.Tensor, grid: BevGrid, scale: int) -> tuple[torch.Tensor, torch.Tensor, _BlockSampler]:
-        """Maps (B, nx, nz) -> node keys (L, N, B) (= ``_rewards`` of ``utilities``) in one gather.
+    def _map_keys(self, utilities_map: torch.Tensor, grid: BevGrid, scale: int):
+        """Maps (B, nx, nz) -> the DP's integer node keys (those of ``_rewards`` of ``utilities``).
 
-        Returns (keys, extended flat maps (B, M+2) float64, sampler) for ``_BlockSampler.path``.
+        Returns ``(keys, cells, table, sampler)``. For nearest sampling keys are the quantised compact
+        tables (1, U + 2, B) and cells (L, N) the table row of every node (the DP reads keys through it);
+        for bilinear, keys are (L, N, B) and cells None. ``table`` (B, U + 2) holds the raw map values for
+        ``_BlockSampler.path``.
         """
         if utilities_map.dim() != 3 or utilities_map.shape[1:] != (grid.nx, grid.nz):
             raise ValueError(f"utility maps must be (B, {grid.nx}, {grid.nz}) for this grid, got {tuple(utilities_map.shape)}")
-        if torch.isnan(utilities_map).any() or (utilities_map == float("inf")).any():
+        if not utilities_map.amax() < float("inf"):  # amax propagates NaN: one pass finds NaN and +inf
             raise ValueError("utility maps must not contain NaN or +inf (use -inf to forbid a cell)")
         sampler = self.sampler(grid, utilities_map.device)
-        B = utilities_map.shape[0]
-        flat = utilities_map.flatten(1).to(torch.float64)
-        ext = torch.cat((flat, flat.new_full((B, 1), self.outside_map), flat.new_full((B, 1), float("-inf"))), 1)
-        keys = sampler.sample(ext.T.contiguous())  # (L, N, B) float utilities, -inf where forbidden
-        # q_b from the referenced cells (and the outside value): equal to quantise_utilities' max over nodes
-        # for nearest sampling, an upper bound of it for bilinear.
-        used = flat[:, sampler.used].abs()
-        peak = used.masked_fill(used == float("inf"), 0.0).amax(1) if used.shape[1] else flat.new_zeros(B)
+        table = sampler.table(utilities_map, self.outside_map)
+        # q_b from the largest finite |value| of the sampled cells (and the outside value): equal to
+        # quantise_utilities' max over nodes for nearest sampling, an upper bound of it for bilinear.
+        peak = table.new_zeros(table.shape[0])
+        cells = table[:, : sampler.cells.numel()]
+        if cells.shape[1]:
+            lo = cells.amin(1)
+            if (lo == float("-inf")).any():  # forbidden cells do not set the scale
+                lo = cells.masked_fill(cells == float("-inf"), 0.0).amin(1)
+            peak = torch.maximum(cells.amax(1), -lo).clamp(min=0.0)
         if sampler.has_outside:
             peak = peak.clamp(min=abs(self.outside_map))
-        q = torch.where(peak > 0, self.utility_tol * peak, torch.full_like(peak, self.utility_tol))
-        return keys.div_(q).round_().mul_(scale), ext, sampler
+        q = torch.where(peak > 0, self.utility_tol * peak, torch.full_like(peak, self.utility_tol)).unsqueeze(1)
+        if sampler.index.shape[0] == 1:  # nearest: nodes copy cells, so quantise the (smaller) table
+            return (table / q).round_().mul_(scale).T.unsqueeze(0).contiguous(), sampler.index[0], table, sampler
+        return sampler.sample(table.T.contiguous()).div_(q.T).round_().mul_(scale), None, table, sampler
 
 class DPPlanner(GraphPlanner):
     """Exact velocity-limited DP with the paper's hierarchical smoothness tie-break.
@@ -397,9 +443,12 @@ class DPPlanner(GraphPlanner):
 
     def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None) -> Plan:
         tables = self.tables(utilities_map.device)
-        rewards, ext, sampler = self._map_keys(utilities_map, grid, tables.scale)  # (L, N, B)
-        nodes = _lex_dp(tables, rewards, utilities_map.shape[0])
-        return self._plan_from_nodes(nodes, sampler.path(ext, nodes), utilities_map.dtype)
+        keys, cells, table, sampler = self._map_keys(utilities_map, grid, tables.scale)
+        if cells is None:
+            nodes = _lex_dp(tables, keys, table.shape[0])
+        else:
+            nodes = _lex_dp(tables, keys, table.shape[0], src=cells, init=keys[0][cells[-1]])
+        return self._plan_from_nodes(nodes, sampler.path(table, nodes), utilities_map.dtype)
 
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
@@ -447,13 +496,13 @@ class AccelDPPlanner(GraphPlanner):
         self._pairs: dict[torch.device, tuple[_PairGraph, _Tables, torch.Tensor]] = {}
 
     def pair_graph(self, torch_device=None) -> tuple[_PairGraph, _Tables, torch.Tensor]:
-        """(pair graph, DP tables, integer smoothness cost (L-1, S, 1) of every state), cached per device."""
+        """(pair graph, DP tables, integer smoothness cost (L-1, S) of every state), cached per device."""
         g = self.block(torch_device)
         key = g.nodes.device
         if key not in self._pairs:
             pg = self._build_pairs(g)
             tables = _tables(pg.window, pg.first, None, g.delta_theta_max, self.utility_tol)
-            own = torch.round(pg.dtheta2 * (tables.levels / g.delta_theta_max**2))
+            own = torch.round(pg.dtheta2.squeeze(-1) * (tables.levels / g.delta_theta_max**2)).contiguous()
             self._pairs[key] = (pg, tables, own)
         return self._pairs[key]
 
@@ -504,25 +553,33 @@ class AccelDPPlanner(GraphPlanner):
 
     def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None) -> Plan:
         _, tables, _ = self.pair_graph(utilities_map.device)
-        rewards, ext, sampler = self._map_keys(utilities_map, grid, tables.scale)  # (L, N, B)
-        nodes = self._solve(rewards, utilities_map.shape[0])
-        return self._plan_from_nodes(nodes, sampler.path(ext, nodes), utilities_map.dtype)
+        keys, cells, table, sampler = self._map_keys(utilities_map, grid, tables.scale)
+        nodes = self._solve(keys, cells, table.shape[0])
+        return self._plan_from_nodes(nodes, sampler.path(table, nodes), utilities_map.dtype)
 
     def plan_utilities(self, utilities: torch.Tensor, generator: torch.Generator | None = None) -> Plan:
         graph, u = self._check_utilities(utilities)
         _, tables, _ = self.pair_graph(utilities.device)
-        nodes = self._solve(self._rewards(u, graph, tables.scale), utilities.shape[0])
+        nodes = self._solve(self._rewards(u, graph, tables.scale), None, utilities.shape[0])
         return self._plan_from_nodes(nodes, self._picked(u, nodes), utilities.dtype)
 
-    def _solve(self, rewards: torch.Tensor, batch: int) -> torch.Tensor:
-        """Node keys (L, N, B) -> chosen nodes (B, L) of the reachable rays."""
-        pg, tables, own = self.pair_graph(rewards.device)
-        rewards = torch.cat((rewards, torch.full_like(rewards[:, :1], float("-inf"))), 1)  # pad node N
-        last = rewards.shape[0] - 2
+    def _solve(self, keys: torch.Tensor, cells: torch.Tensor | None, batch: int) -> torch.Tensor:
+        """Node keys -> chosen nodes (B, L) of the reachable rays.
 
-        def reward(l: int) -> torch.Tensor:  # state (a, b) of layer l: utility of a minus the cost a -> b
-            r = torch.index_select(rewards[l], 0, pg.src[l]).sub_(own[l])
-            return r.add_(torch.index_select(rewards[l + 1], 0, pg.dst[l])) if l == last else r
-
-        states = _lex_dp(tables, reward, batch)  # (B, L-1)
+        ``keys`` (L, N, B) per node with ``cells`` None, or one table (1, R, B) whose last row is -inf,
+        read through ``cells`` (L, N) (see ``GraphPlanner._map_keys``).
+        """
+        pg, tables, own = self.pair_graph(keys.device)
+        L, N = pg.src.shape[0] + 1, self.ranges.numel()
+        if cells is None:  # pad node N with -inf, rows = node indices
+            keys = torch.cat((keys, torch.full_like(keys[:, :1], float("-inf"))), 1)
+            rows = torch.arange(N + 1, device=keys.device).expand(L, N + 1)
+        else:  # pad node N -> the table's -inf row
+            rows = torch.cat((cells, cells.new_full((L, 1), keys.shape[1] - 1)), 1)
+        src = torch.gather(rows[:-1], 1, pg.src)  # (L-1, S) key row of node a of every state (a, b)
+        last = L - 2
+        tail = rows[last + 1][pg.dst[last]]
+        # state (a, b) of layer l: key of a minus the cost a -> b; the last layer adds the key of b
+        init = keys[0 if cells is not None else last][src[last]] - own[last].unsqueeze(-1) + keys[0 if cells is not None else last + 1][tail]
+        states = _lex_dp(tables, keys, batch, src, own, init)  # (B, L-1)
         return torch.cat((pg.src.gather(1, states.T).T, pg.dst[last][states[:, -1:]]), 1)
