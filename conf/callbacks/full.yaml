@@ -18,5 +18,5 @@ figures:
 timing:
   _target_: lc_active.callbacks.timing.Timing
   _recursive_: false     # planner configs are instantiated by the callback, with the device
-  num_frames: 20
+  num_frames: 40
   max_curtains: 3

@@ -103,3 +103,27 @@ def test_resume_continues_the_step_count(compose, smoke_data, tmp_path):
     trainer.callbacks.append(log)
     trainer.fit(module, datamodule=datamodule, ckpt_path=str(ckpt))
     assert log.steps == [2] and trainer.global_step == 3
+
+
+def test_timing_study_writes_one_row_per_planner_and_curtain_count(compose, smoke_data, tmp_path):
+    """callbacks=full on a tiny run: the timing table has every planner x k, totals add up the stages and
+    grow with k (the time after k curtains includes the time after k - 1)."""
+    import csv
+
+    from lc_active.active import STAGES
+
+    cfg = smoke_cfg(compose, smoke_data, tmp_path, "callbacks=full", "trainer.fast_dev_run=true", "eval_curtains=1",
+                    "callbacks.timing.num_frames=2", "callbacks.timing.max_curtains=2", "+callbacks.timing.warmup=1",
+                    "~callbacks.noise_sweep", "~callbacks.figures")
+    train(cfg)
+    rows = list(csv.DictReader(open(tmp_path / "timing.csv")))
+    planners = list(cfg.callbacks.timing.planners)
+    assert [(r["planner"], int(r["curtains"])) for r in rows] == [(p, k) for p in planners for k in range(3)]
+    for p in planners:
+        mine = [r for r in rows if r["planner"] == p]
+        totals = [float(r["total_s"]) for r in mine]
+        assert totals == sorted(totals) and totals[0] > 0
+        for r in mine:
+            assert float(r["total_s"]) == pytest.approx(sum(float(r[f"{s}_s"]) for s in STAGES), rel=1e-9)
+        assert float(mine[0]["planning_s"]) == 0.0 and float(mine[1]["planning_s"]) > 0.0
+    assert "| dp | 2 |" in (tmp_path / "timing.md").read_text()

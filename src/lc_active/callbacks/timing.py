@@ -1,7 +1,7 @@
 """Timing study (the paper's Table 5 and Fig. 8): wall time of each stage per number of curtains.
 
 For every planner, the loop is run at batch 1 on the first ``num_frames`` test scenes for ``max_curtains``
-curtains. The time "after k curtains" is the LiDAR, k + 1 detector forwards (voxelisation included) and k
+curtains (frame by frame, all planners in turn on each frame). The time "after k curtains" is the LiDAR, k + 1 detector forwards (voxelisation included) and k
 rounds of uncertainty map, planning and curtain simulation. Rank zero writes ``timing.md`` / ``timing.csv``
 (mean and 95 % confidence half-width, 1.96 s / sqrt(n)) and ``speed_accuracy.png`` (test AP of the main
 sweep against the DP planner's time per k).
@@ -66,24 +66,27 @@ class Timing(L.Callback):
         dataset = dm.scenes.dataset("test")
         frames = [dataset[i] for i in range(min(self.num_frames, len(dataset)))]
         self.rows = []
-        for name, cfg in self.planner_cfgs.items():
-            planner = make_planner(cfg, loop.device_model)
-            per_k = [[] for _ in range(self.max_curtains + 1)]
-            per_k_stage = [{s: [] for s in STAGES} for _ in range(self.max_curtains + 1)]
-            gen = torch.Generator(device=pl_module.device).manual_seed(0)
-            for i, scene in enumerate([*frames[: self.warmup], *frames]):
-                batch = collate_scenes([scene]).to(pl_module.device)
-                steps = loop.run(pl_module.detector, batch.depth, batch.camera, self.max_curtains, planner=planner, generator=gen)
+        planners = {name: make_planner(cfg, loop.device_model) for name, cfg in self.planner_cfgs.items()}
+        gens = {name: torch.Generator(device=pl_module.device).manual_seed(0) for name in planners}
+        per_k = {name: [[] for _ in range(self.max_curtains + 1)] for name in planners}
+        per_k_stage = {name: [{s: [] for s in STAGES} for _ in range(self.max_curtains + 1)] for name in planners}
+        # frame-major: every planner runs on a frame before the next frame, so that slow drifts of the machine
+        # (other load, frequency) fall on all planners alike
+        for i, scene in enumerate([*frames[: self.warmup], *frames]):
+            batch = collate_scenes([scene]).to(pl_module.device)
+            for name, planner in planners.items():
+                steps = loop.run(pl_module.detector, batch.depth, batch.camera, self.max_curtains, planner=planner, generator=gens[name])
                 if i < self.warmup:
                     continue
                 for k, times in enumerate(cumulative_stage_times(steps)):
-                    per_k[k].append(sum(times.values()))
+                    per_k[name][k].append(sum(times.values()))
                     for s in STAGES:
-                        per_k_stage[k][s].append(times[s])
+                        per_k_stage[name][k][s].append(times[s])
+        for name in planners:
             for k in range(self.max_curtains + 1):
-                mean, ci = mean_ci(per_k[k])
+                mean, ci = mean_ci(per_k[name][k])
                 row = {"planner": name, "curtains": k, "total_s": mean, "ci95_s": ci}
-                row.update({f"{s}_s": sum(v) / len(v) for s, v in per_k_stage[k].items()})
+                row.update({f"{s}_s": sum(v) / len(v) for s, v in per_k_stage[name][k].items()})
                 self.rows.append(row)
         self._write(trainer)
 
