@@ -1,9 +1,11 @@
 """Reproduce the paper's claims at CPU scale on the built-in synthetic data, and write ``results/``.
 
-    python benchmarks/reproduce.py [--jobs 2] [--seeds 0 1 2] [--steps 1500] [--out results]
+    python benchmarks/reproduce.py [--jobs 2] [--seeds 0 1] [--steps 1000] [--out results]
 
-Trains every model the claims need with the real entry point (``python -m lc_active.train``), evaluates
-the main model with noise and timing (``python -m lc_active.evaluate``, ``callbacks=full``), and writes
+Generates the synthetic datasets the runs read (once, before the parallel jobs start), trains every model
+the claims need with the real entry point (``python -m lc_active.train``), evaluates the main model with
+noise and timing (``python -m lc_active.evaluate``, ``callbacks=full``), runs
+``benchmarks/curtain_diagnostics.py`` on it, and writes
 ``results/report.md`` (tables, claims with numbers, commands, versions, machine) plus its plots. Runs go to
 ``results/runs/<name>``; a run whose ``sweep_test.csv`` exists is not repeated, so the study can be run in
 parts (``--only NAME ...``) and the report regenerated from finished runs (``--report-only``).
@@ -28,6 +30,9 @@ ROOT = Path(__file__).resolve().parents[1]
 HEAD = ("3d/moderate/iou0.5/R11", "3d/moderate/iou0.7/R11", "bev/moderate/iou0.5/R11", "bev/moderate/iou0.7/R11")
 BASELINES = ("random", "fixed_15", "fixed_30", "fixed_45", "greedy_random", "greedy_minvel", "frontoparallel_uncertainty")
 PAPER_VKITTI_3D05 = (39.9, 58.0, 60.9, 68.5)  # paper Table 1: Virtual KITTI 3D AP@0.5 after 0..3 curtains
+LOW_CARS = ["data.train_dataset.root=${oc.env:DATADIR,data}/synthetic_lowcars", "data.prepare.generator.car_height=[1.2,1.6]"]
+INVESTIGATIONS = {"sparse": "a sparser first look (single beam at 1.6 deg instead of 0.4 deg)",
+                  "lowcars": "lower cars (1.2-1.6 m; those under 1.35 m get no single-beam point)"}
 
 
 INVESTIGATION = """What the numbers say about each failed claim (scale, data or bug):
@@ -70,11 +75,31 @@ def jobs(seeds: list[int], steps: int) -> dict[str, list[str]]:
     out.update({f"{b}_s0": [f"+experiment=synthetic_{b}", *common] for b in BASELINES})
     out["sb_only_s0"] = ["+experiment=synthetic_sb_only", *common]
     out["offline_s0"] = ["+experiment=synthetic_offline", *common]
-    # the investigation: a 4x coarser single beam (1.6 deg) leaves more to find for the curtains
-    sparse = ["lidar.azimuth_resolution_deg=1.6", *common]
-    out["sparse_dp3_s0"] = ["+experiment=synthetic_3curtains", "eval_curtains=3", *sparse]
-    out["sparse_sb_only_s0"] = ["+experiment=synthetic_sb_only", "eval_curtains=3", *sparse]
+    # investigations: what the single beam misses is what curtains can add. (a) a 4x coarser single beam
+    # (1.6 deg); (b) lower cars: 1.2-1.6 m instead of 1.38-1.75 m, so that the cars below the beam (1.35 m
+    # above the ground) return no single-beam point at all
+    for name, extra in (("sparse", ["lidar.azimuth_resolution_deg=1.6"]), ("lowcars", LOW_CARS)):
+        out[f"{name}_dp3_s0"] = ["+experiment=synthetic_3curtains", "eval_curtains=3", *extra, *common]
+        out[f"{name}_sb_only_s0"] = ["+experiment=synthetic_sb_only", "eval_curtains=3", *extra, *common]
     return out
+
+
+def prepare_data(plan: dict[str, list[str]]) -> None:
+    """Generate every dataset the runs read, once: parallel jobs would race to generate the same folder."""
+    from hydra import compose, initialize_config_dir
+    from hydra.utils import instantiate
+
+    from lc_active.train import CONFIG_DIR
+
+    roots = set()
+    with initialize_config_dir(str(CONFIG_DIR), version_base=None):
+        for overrides in plan.values():
+            cfg = compose("train", overrides=[o for o in overrides if o.startswith(("+experiment=", "data."))])
+            root = Path(cfg.data.prepare.root)
+            root = root if root.is_absolute() else ROOT / root  # the jobs run in ROOT
+            if root not in roots:
+                roots.add(root)
+                instantiate(cfg.data.prepare, root=str(root))()
 
 
 def run(name: str, cmd: list[str], out: Path, log: Path) -> float:
@@ -108,7 +133,28 @@ def fmt(values: list[float]) -> str:
     return f"{m:.1f} ± {s:.1f}" if len(values) > 1 else f"{m:.1f}"
 
 
-def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, invocation: str) -> str:
+def compare(runs: Path, reference: Path, spread: float) -> list[str]:
+    """Report lines: per run found in both, the largest |difference| over k of test AP against ``reference``."""
+    keys = ("3d/moderate/iou0.5/R11", "bev/moderate/iou0.5/R11", "3d/moderate/iou0.7/R11")
+    rows = []
+    for path in sorted(runs.glob("*/sweep_test.csv")):
+        old = reference / path.parent.name / "sweep_test.csv"
+        if old.exists():
+            new_s, old_s = read_sweep(path), read_sweep(old)
+            rows.append((path.parent.name, [max(abs(a[c] - b[c]) for a, b in zip(new_s, old_s)) for c in keys]))
+    if not rows:
+        return []
+    worst = max(d[0] for _, d in rows)
+    lines = [f"## Re-run against `{reference}`", "",
+             f"The same commands re-run (fresh clone) against the runs in `{reference}`: the largest change of 3D AP@0.5 "
+             f"over all runs and curtain counts is {worst:.1f} points, against a seed-to-seed spread of {spread:.1f} "
+             f"({'within' if worst <= spread else 'NOT within'} the spread).", "",
+             "| run | max abs. change 3D@0.5 | BEV@0.5 | 3D@0.7 |", "|---|---|---|---|"]
+    lines += [f"| {name} | " + " | ".join(f"{d:.2f}" for d in diffs) + " |" for name, diffs in rows]
+    return lines + [""]
+
+
+def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, invocation: str, reference: Path | None = None) -> str:
     import torch
 
     from lc_active.viz.bev import plt, save
@@ -202,10 +248,12 @@ def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, i
     lines += ["## Claims", ""]
     for claim, held, numbers in claims:
         lines.append(f"- **{claim}**: {'holds' if held else 'does NOT hold'} here. {numbers}.")
-    sparse = [runs / f"sparse_{n}_s0" / "sweep_test.csv" for n in ("dp3", "sb_only")]
-    if all(p.exists() for p in sparse):
-        dp_s, sb_s = (read_sweep(p) for p in sparse)
-        lines += ["", "## Investigation: a sparser first look (single beam at 1.6 deg instead of 0.4 deg)", "",
+    for tag, title in INVESTIGATIONS.items():
+        paths = [runs / f"{tag}_{n}_s0" / "sweep_test.csv" for n in ("dp3", "sb_only")]
+        if not all(p.exists() for p in paths):
+            continue
+        dp_s, sb_s = (read_sweep(p) for p in paths)
+        lines += ["", f"## Investigation: {title}", "",
                   "| curtains | 3-curtain model 3D@0.5 | single-beam-only model 3D@0.5 | 3-curtain model 3D@0.7 | single-beam-only model 3D@0.7 |",
                   "|---|---|---|---|---|"]
         for k in range(len(dp_s)):
@@ -213,10 +261,10 @@ def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, i
                          f"{dp_s[k]['3d/moderate/iou0.7/R11']:.1f} | {sb_s[k]['3d/moderate/iou0.7/R11']:.1f} |")
     diagnostics = out / "curtain_diagnostics.txt"
     if diagnostics.exists():
-        lines += ["", "## Investigation: where the curtains land", "",
-                  "`python benchmarks/curtain_diagnostics.py --ckpt results/runs/dp3_s0/checkpoints/last.ckpt --frames 40 "
-                  "> results/curtain_diagnostics.txt` (3 curtains per frame, the dp3_s0 detector):", "", "```",
-                  diagnostics.read_text().strip(), "```", "", INVESTIGATION]
+        lines += ["", "## Investigation: where the curtains land", "", f"`{commands['diagnostics']}` (3 curtains per frame, the dp3_s0 detector):",
+                  "", "```", diagnostics.read_text().strip(), "```", "", INVESTIGATION]
+    if reference is not None and main:
+        lines += ["", *compare(runs, reference / "runs", spread)]
     lines += ["", "## Commands", "", "```"] + [f"{n}: {c}" for n, c in commands.items()] + ["```", ""]
     text = "\n".join(lines)
     (out / "report.md").write_text(text)
@@ -226,11 +274,12 @@ def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, i
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
-    parser.add_argument("--steps", type=int, default=1500)
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
+    parser.add_argument("--steps", type=int, default=1000)
     parser.add_argument("--out", type=Path, default=ROOT / "results")
     parser.add_argument("--only", nargs="*", help="run only these run names")
     parser.add_argument("--report-only", action="store_true")
+    parser.add_argument("--compare", type=Path, help="an earlier study's folder (e.g. results) to compare the runs against")
     args = parser.parse_args()
     runs = args.out / "runs"
     shown = runs.relative_to(ROOT) if runs.is_relative_to(ROOT) else runs  # paths in the report, as typed
@@ -239,9 +288,12 @@ def main() -> None:
     eval_cmd = ["python -m lc_active.evaluate", "+experiment=synthetic_3curtains", f"ckpt_path={shown / 'dp3_s0' / 'checkpoints' / 'last.ckpt'}",
                 "eval_curtains=3", f"hydra.run.dir={shown / 'eval_dp3_s0'}"]
     commands["eval_dp3_s0"] = " ".join(eval_cmd)
+    diag_cmd = ["benchmarks/curtain_diagnostics.py", "--ckpt", str(shown / "dp3_s0" / "checkpoints" / "last.ckpt"), "--frames", "40"]
+    commands["diagnostics"] = " ".join(["python", *diag_cmd, ">", str(args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out) + "/curtain_diagnostics.txt"])
     start = time.time()
     if not args.report_only:
         selected = [n for n in plan if not args.only or n in args.only]
+        prepare_data({n: plan[n] for n in selected})
         with ThreadPoolExecutor(args.jobs) as pool:
             futures = [pool.submit(run, n, [sys.executable, "-m", "lc_active.train", *plan[n], f"hydra.run.dir={runs / n}"],
                                    runs / n, runs / f"{n}.log") for n in selected]
@@ -250,6 +302,11 @@ def main() -> None:
         if (not args.only or "eval_dp3_s0" in args.only) and (runs / "dp3_s0" / "checkpoints" / "last.ckpt").exists():
             cmd = [sys.executable, "-m", "lc_active.evaluate", *eval_cmd[1:]]
             run("eval_dp3_s0", cmd, runs / "eval_dp3_s0", runs / "eval_dp3_s0.log")
+        diagnostics = args.out / "curtain_diagnostics.txt"
+        if (not args.only or "diagnostics" in args.only) and (runs / "dp3_s0" / "checkpoints" / "last.ckpt").exists():
+            env = {**os.environ, "OMP_NUM_THREADS": "1", "WANDB_MODE": "disabled"}
+            result = subprocess.run([sys.executable, *diag_cmd], capture_output=True, text=True, env=env, cwd=ROOT, check=True)
+            diagnostics.write_text(result.stdout)
     wall_file = runs / "study_wall_time_s.txt"
     if args.report_only and wall_file.exists():
         wall = float(wall_file.read_text())
@@ -257,7 +314,7 @@ def main() -> None:
         wall = time.time() - start
         wall_file.write_text(f"{wall:.0f}\n")
     invocation = " ".join(["python benchmarks/reproduce.py", *(a for a in sys.argv[1:] if a != "--report-only")])
-    print(report(args.out, args.seeds, commands, wall, invocation))
+    print(report(args.out, args.seeds, commands, wall, invocation, args.compare))
 
 
 if __name__ == "__main__":
