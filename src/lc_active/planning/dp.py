@@ -19,11 +19,13 @@ Tolerances (ties are decided by integer arithmetic, never by float equality of a
 The two criteria are folded into one exact integer key ``K = Jq * (R (L - 1) + 1) - Sq``, which orders
 curtains lexicographically because ``0 <= Sq <= R (L - 1)``. The backward recursion over the L reachable
 rays is ``K_t(n) = Uq_t(n) * SCALE + max_{m in succ(t, n)} (K_{t+1}(m) - Cq_t(n, m))``; each node's
-successors are one contiguous interval, stored as a compact window of W slots, and the arg-max slot rides in
-the key's fraction (``(W-1-w) / P``, P the power of two >= W), so one ray costs five tensor ops over
-(W, N, B): gather, subtract, amax, floor, add. Infeasible nodes (outside the laser FOV or of utility -inf)
-carry key ``-inf``. Among exactly equal keys the lowest window slot (nearest successor) wins. Rays that no
-node of which lies inside the laser FOV are skipped (see ``planning.graph``).
+successors are one contiguous interval, stored as a compact window of W slots. On CPU the recursion runs in
+a small compiled kernel (``planning.native``, ``lex_dp.c``); elsewhere (CUDA, or without a C compiler) in
+TorchScript, where the arg-max slot rides in the key's fraction (``(W-1-w) / P``, P the power of two >= W),
+so one ray costs five tensor ops over (W, N, B): gather, subtract, amax, floor, add. Both give the same
+plans. Infeasible nodes (outside the laser FOV or of utility -inf) carry key ``-inf``. Among exactly equal
+keys the lowest window slot (nearest successor) wins. Rays that no node of which lies inside the laser FOV
+are skipped (see ``planning.graph``).
 """
 
 from __future__ import annotations
@@ -138,7 +140,7 @@ def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tenso
     Args:
         tables: static inputs; rewards: (L', R, B) float64 integer node keys (-inf forbidden), one table
             per layer (L' > L1) or one for all layers (L' = 1).
-        batch: B. src, own: (L1, S) long / float64, or None.
+        batch: B. src, own: (L1, S) long / float64, or None (src without own: with one shared table).
         init: (S, B) keys of the last layer L1, or None for ``reward_{L1}`` (then src must be None).
     Returns:
         (B, L) long, the chosen state of every layer.
@@ -156,8 +158,8 @@ def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tenso
     else:
         best = torch.empty(L1, S, batch, dtype=torch.float64, device=dev)  # amax per layer, slot code included
         if own is None:
-            if src is not None:  # one gather up front: two fewer ops per layer
-                rewards = rewards[0][src[:L1]] if rewards.shape[0] == 1 else torch.gather(rewards[:L1], 1, src[:L1, :, None].expand(-1, -1, batch))
+            if src is not None:  # one shared table read through src (nearest sampling): gather it up front
+                rewards = rewards[0][src[:L1]]
             _backward_pass(keys, best, tables.index, tables.cost, rewards, tables.width)
         else:  # per layer, so that the (L1, S, B) state rewards are never materialised
             _backward_pass_gathered(keys, best, tables.index, tables.cost, rewards, src, own, tables.width)
@@ -280,13 +282,13 @@ class _BlockSampler:
         terms = torch.where(weights > 0, table_t[self.index] * weights, 0.0)  # -inf of weight 0 adds 0
         return terms.sum(0)
 
-    def path(self, ext: torch.Tensor, nodes: torch.Tensor) -> torch.Tensor:
+    def path(self, table: torch.Tensor, nodes: torch.Tensor) -> torch.Tensor:
         """Values (B, L) float64 of the chosen nodes (B, L) from compact tables (B, U + 2)."""
         rays = torch.arange(nodes.shape[1], device=nodes.device)
         total = torch.zeros(nodes.shape, dtype=torch.float64, device=nodes.device)
         for k in range(self.index.shape[0]):
             w = self.weight[k][rays, nodes]
-            v = ext.gather(1, self.index[k][rays, nodes])
+            v = table.gather(1, self.index[k][rays, nodes])
             total = total + torch.where(w > 0, v * w, 0.0)
         return total
 
