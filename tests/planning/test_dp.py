@@ -196,14 +196,18 @@ def test_native_kernel_and_torch_recursion_give_the_same_plans(vkitti_device, mo
         assert torch.equal(fast.objective, slow.objective) and torch.equal(fast.feasible, slow.feasible)
 
 
-def test_native_kernel_builds_here_and_falls_back_without_a_compiler(monkeypatch, tmp_path):
+def test_native_kernel_builds_here_even_without_its_cache_and_falls_back_without_a_compiler(monkeypatch, tmp_path):
     if shutil.which(os.environ.get("CC", "cc")) is None:
         pytest.skip("no C compiler on this machine")
     assert native.kernel() is not None  # CI must exercise the compiled path
-    monkeypatch.setenv("LC_ACTIVE_CACHE", str(tmp_path))
-    monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
+    blocked = tmp_path / "a-file"
+    blocked.write_text("")
+    monkeypatch.setenv("LC_ACTIVE_CACHE", str(blocked / "cache"))  # cannot be created: the temp folder is used
     native._load.cache_clear()
     try:
+        assert native.kernel() is not None
+        monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
+        native._load.cache_clear()
         with pytest.warns(UserWarning, match="TorchScript DP"):
             assert native.kernel() is None
     finally:

@@ -39,28 +39,40 @@ def _cache_dir() -> Path:
     return Path(os.environ.get("LC_ACTIVE_CACHE", Path.home() / ".cache" / "lc_active"))
 
 
+def _build(target: Path, compiler: str) -> None:
+    """Compile ``lex_dp.c`` into ``target``, atomically (concurrent DDP ranks may build at once)."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=".so", dir=target.parent)
+    os.close(fd)
+    try:
+        subprocess.run([compiler, *_FLAGS, str(_SOURCE), "-o", tmp, "-lm"], check=True, capture_output=True, text=True)
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
 @lru_cache(maxsize=1)
 def _load() -> ctypes.CDLL | None:
     compiler = os.environ.get("CC", "cc")
-    source = _SOURCE.read_bytes()
     # -march=native: the library must not travel to another CPU, hence the host in the key
-    tag = hashlib.sha256(source + " ".join([compiler, *_FLAGS, platform.machine(), platform.node()]).encode()).hexdigest()[:16]
-    target = _cache_dir() / f"lex_dp_{tag}.so"
-    try:
-        if not target.exists():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(suffix=".so", dir=target.parent)
-            os.close(fd)
-            try:
-                subprocess.run([compiler, *_FLAGS, str(_SOURCE), "-o", tmp, "-lm"], check=True, capture_output=True, text=True)
-                os.replace(tmp, target)  # atomic: concurrent DDP ranks may compile at once
-            finally:
-                if os.path.exists(tmp):
-                    os.remove(tmp)
-        lib = ctypes.CDLL(str(target))
-    except (OSError, subprocess.CalledProcessError) as err:
-        detail = getattr(err, "stderr", "") or err
-        warnings.warn(f"lc_active: could not build the native DP kernel ({detail}); using the TorchScript DP "
+    key = _SOURCE.read_bytes() + " ".join([compiler, *_FLAGS, platform.machine(), platform.node()]).encode()
+    name = f"lex_dp_{hashlib.sha256(key).hexdigest()[:16]}.so"
+    lib, error = None, None
+    for folder in (_cache_dir(), Path(tempfile.gettempdir()) / "lc_active"):  # the second if the first is read-only
+        target = folder / name
+        try:
+            if not target.exists():
+                _build(target, compiler)
+            lib = ctypes.CDLL(str(target))
+            break
+        except subprocess.CalledProcessError as err:  # the compiler ran and failed: no point in retrying
+            error = err.stderr.strip()
+            break
+        except OSError as err:
+            error = err
+    if lib is None:
+        warnings.warn(f"lc_active: could not build the native DP kernel ({error}); using the TorchScript DP "
                       "(identical plans, slower on CPU). Install a C compiler or set CC to enable it.", stacklevel=3)
         return None
     lib.lex_dp_backward.argtypes = [_I64] * 5 + [_PTR] * 9
