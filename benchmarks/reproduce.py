@@ -310,8 +310,8 @@ def main() -> None:
     wall_file = runs / "study_wall_time_s.txt"
     if args.report_only and wall_file.exists():
         wall = float(wall_file.read_text())
-    else:
-        wall = time.time() - start
+    else:  # a part (--only) adds its time to the study's
+        wall = time.time() - start + (float(wall_file.read_text()) if args.only and wall_file.exists() else 0.0)
         wall_file.write_text(f"{wall:.0f}\n")
     invocation = " ".join(["python benchmarks/reproduce.py", *(a for a in sys.argv[1:] if a != "--report-only")])
     print(report(args.out, args.seeds, commands, wall, invocation, args.compare))

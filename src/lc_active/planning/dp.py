@@ -86,8 +86,9 @@ class _Tables:
     Attributes:
         index: (L-1, W*S) long, flattened window: state of layer l+1 in slot w of state s (pad S).
         cost: (L-1, W*S, 1) float64, integer transition cost minus the slot code ``(W-1-w) / P``.
-        first, count: (L-1, S) long, the first successor and the number of successors of every state, and
-        edge: (L-1, S, W) float64, the integer transition cost alone (the native kernel's layout).
+        first: (L-1, S) long, the first successor of every state; offset ((L-1) S + 1,) long and edge (E,)
+            float32: the integer transition costs of the real edges in compressed rows (the native
+            kernel's layout; exact, the costs are below 2^21).
         last_slot: (L-1, S, 1) float64, ``first successor + W - 1`` of every state.
         width, code_base: W and P (the power of two >= W that scales the slot code).
         levels: R, smoothness levels per transition; scale = R (L - 1) + 1.
@@ -96,7 +97,7 @@ class _Tables:
     index: torch.Tensor
     cost: torch.Tensor
     first: torch.Tensor
-    count: torch.Tensor
+    offset: torch.Tensor
     edge: torch.Tensor
     last_slot: torch.Tensor
     width: int
@@ -120,10 +121,12 @@ def _tables(window: torch.Tensor, first: torch.Tensor, dtheta2: torch.Tensor | N
         edge = torch.round(dtheta2 * (levels / dtheta_max**2))
     cost = (edge - (W - 1 - slot) / code_base).reshape(L1, W * S, 1).contiguous()
     last_slot = (first + (W - 1)).to(torch.float64).unsqueeze(-1)
-    count = (window != S).sum(1)
+    real = window != S  # (L1, W, S), the first count slots of every state
+    count = real.sum(1)
     first = torch.where(count > 0, first, 0).contiguous()
-    return _Tables(window.reshape(L1, W * S).contiguous(), cost, first, count, edge.transpose(1, 2).contiguous(),
-                   last_slot, W, code_base, levels)
+    offset = torch.cat((count.new_zeros(1), count.flatten().cumsum(0)))
+    edge_rows = edge.transpose(1, 2)[real.transpose(1, 2)].to(torch.float32).contiguous()  # (layer, state, slot) order
+    return _Tables(window.reshape(L1, W * S).contiguous(), cost, first, offset, edge_rows, last_slot, W, code_base, levels)
 
 
 def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tensor | None = None,
@@ -154,7 +157,7 @@ def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tenso
     head.copy_(rewards[L1] if init is None else init)
     lib = native.kernel() if dev.type == "cpu" else None
     if lib is not None:
-        slots = native.backward(lib, keys, tables.first, tables.count, tables.edge, rewards, src, own)
+        slots = native.backward(lib, keys, tables.first, tables.offset, tables.edge, rewards, src, own)
     else:
         best = torch.empty(L1, S, batch, dtype=torch.float64, device=dev)  # amax per layer, slot code included
         if own is None:

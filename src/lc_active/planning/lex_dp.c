@@ -2,9 +2,13 @@
  *
  * Keys are float64 values holding exact integers (or -inf for a forbidden state). Arrays are C-contiguous:
  *   keys, scratch  (S + 1, B)   row S is the padding state (-inf)
- *   first, count   (L1, S)      int64: the successors of state s of layer l are the states
+ *   first          (L1, S)      int64: the successors of state s of layer l are the states
  *                               first .. first + count - 1 of layer l + 1 (window slots 0 .. count - 1)
- *   edge           (L1, S, W)   integer cost of the edge in slot w
+ *   offset         (L1 S + 1)   int64: the edges of state (l, s) are edge[offset[l S + s] ..], count of them
+ *                               (count = offset[l S + s + 1] - offset[l S + s])
+ *   edge           (E,)         float32 integer cost of every edge (exact: costs are below 2^24), in
+ *                               (layer, state, slot) order; only real edges are stored, to keep the
+ *                               table small enough to stay in cache between detector forwards
  *   rewards        (L1, R, B)   node keys of layer l (rows R of them), read through src; with
  *                               layer_stride 0 one table (R, B) serves every layer (else R * B)
  *   src            (L1, S)      int64 row of rewards[l] that state s takes, or NULL for the identity
@@ -20,16 +24,16 @@
 /* Below this many maps the vector loop does not pay (measured with gcc 12 on AVX-512). */
 #define MIN_VECTOR 16
 
-void lex_dp_backward(int64_t L1, int64_t W, int64_t S, int64_t B, int64_t layer_stride, double *keys, double *scratch,
-                     const int64_t *first, const int64_t *count, const double *edge, const double *rewards,
+void lex_dp_backward(int64_t L1, int64_t S, int64_t B, int64_t layer_stride, double *keys, double *scratch,
+                     const int64_t *first, const int64_t *offset, const float *edge, const double *rewards,
                      const int64_t *src, const double *own, int16_t *slots) {
     double *cur = keys, *next = scratch; /* cur: keys of layer l + 1 */
     for (int64_t b = 0; b < B; ++b) next[S * B + b] = -INFINITY;
     for (int64_t l = L1 - 1; l >= 0; --l) {
         const double *rew = rewards + l * layer_stride;
         for (int64_t s = 0; s < S; ++s) {
-            const int64_t ls = l * S + s, n = count[ls];
-            const double *cost = edge + ls * W;
+            const int64_t ls = l * S + s, n = offset[ls + 1] - offset[ls];
+            const float *cost = edge + offset[ls];
             const double *restrict k = cur + first[ls] * B; /* cur and next never overlap */
             const double *r = rew + (src ? src[ls] : s) * B;
             const double o = own ? own[ls] : 0.0;
@@ -40,7 +44,7 @@ void lex_dp_backward(int64_t L1, int64_t W, int64_t S, int64_t B, int64_t layer_
                     double best = -INFINITY;
                     int16_t slot = 0;
                     for (int64_t w = 0; w < n; ++w) {
-                        const double v = k[w * B + b] - cost[w];
+                        const double v = k[w * B + b] - (double)cost[w];
                         if (v > best) {
                             best = v;
                             slot = (int16_t)w;
@@ -56,7 +60,7 @@ void lex_dp_backward(int64_t L1, int64_t W, int64_t S, int64_t B, int64_t layer_
                 at[b] = 0;
             }
             for (int64_t w = 0; w < n; ++w, k += B) {
-                const double c = cost[w];
+                const double c = (double)cost[w];
                 for (int64_t b = 0; b < B; ++b) { /* vectorised over maps */
                     const double v = k[b] - c;
                     const int better = v > out[b]; /* branch-free: compiles to vector blends */

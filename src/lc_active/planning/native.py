@@ -75,7 +75,7 @@ def _load() -> ctypes.CDLL | None:
         warnings.warn(f"lc_active: could not build the native DP kernel ({error}); using the TorchScript DP "
                       "(identical plans, slower on CPU). Install a C compiler or set CC to enable it.", stacklevel=3)
         return None
-    lib.lex_dp_backward.argtypes = [_I64] * 5 + [_PTR] * 9
+    lib.lex_dp_backward.argtypes = [_I64] * 4 + [_PTR] * 9
     lib.lex_dp_backward.restype = None
     lib.lex_dp_trace.argtypes = [_I64] * 3 + [_PTR] * 4
     lib.lex_dp_trace.restype = None
@@ -95,25 +95,23 @@ def _ptr(t: torch.Tensor | None, dtype: torch.dtype):
     return t.data_ptr()
 
 
-def backward(lib, keys: torch.Tensor, first: torch.Tensor, count: torch.Tensor, edge: torch.Tensor,
+def backward(lib, keys: torch.Tensor, first: torch.Tensor, offset: torch.Tensor, edge: torch.Tensor,
              rewards: torch.Tensor, src: torch.Tensor | None = None, own: torch.Tensor | None = None) -> torch.Tensor:
     """Backward pass in place on ``keys`` (S+1, B) float64 (rows < S: keys of the last layer on entry,
     of layer 0 on exit; row S: -inf).
 
-    Args: first, count (L1, S) long, edge (L1, S, W) float64 integer costs, rewards (L', R, B) float64
-    with L' >= L1 or L' = 1 (one table for every layer), src / own (L1, S) long / float64 or None (see
-    ``lex_dp.c``).
+    Args: first (L1, S) long, offset (L1 S + 1,) long and edge (E,) float32 (the edges in compressed rows),
+    rewards (L', R, B) float64 with L' >= L1 or L' = 1 (one table for every layer), src / own (L1, S)
+    long / float64 or None (see ``lex_dp.c``).
     Returns: slots (L1, S, B) int16, the arg-max window slot of every state.
     """
-    L1, S, W = edge.shape
-    if W > torch.iinfo(torch.int16).max:
-        raise ValueError(f"native DP: window of {W} slots does not fit int16")
+    L1, S = first.shape
     B = keys.shape[1]
     layer_stride = 0 if rewards.shape[0] == 1 else rewards.shape[1] * B
     slots = torch.empty(L1, S, B, dtype=torch.int16)
     scratch = torch.empty_like(keys)
-    lib.lex_dp_backward(L1, W, S, B, layer_stride, _ptr(keys, torch.float64), _ptr(scratch, torch.float64),
-                        _ptr(first, torch.long), _ptr(count, torch.long), _ptr(edge, torch.float64),
+    lib.lex_dp_backward(L1, S, B, layer_stride, _ptr(keys, torch.float64), _ptr(scratch, torch.float64),
+                        _ptr(first, torch.long), _ptr(offset, torch.long), _ptr(edge, torch.float32),
                         _ptr(rewards, torch.float64), _ptr(src, torch.long), _ptr(own, torch.float64),
                         _ptr(slots, torch.int16))
     return slots
