@@ -20,6 +20,7 @@ import csv
 import math
 import os
 import platform
+import shlex
 import subprocess
 import sys
 import time
@@ -37,33 +38,45 @@ INVESTIGATIONS = {"sparse": "a sparser first look (single beam at 1.6 deg instea
 
 INVESTIGATION = """What the numbers say about each failed claim (scale, data or bug):
 
-- **Data, first of all: the single beam already sees almost every car.** In the synthetic streets every car is
-  at least 1.38 m tall, so its cabin rises above the single beam (1.35 m above the ground), and the CPU preset's
-  range stops at 40 m, where the 0.4 deg beam still puts several points on a car. The diagnostics show nearly
-  every car in range with single-beam points; the single-beam model already reaches ~85 3D AP@0.5 (paper,
+- **Data, first of all: the single beam already sees almost every car.** In the default synthetic streets
+  every car is at least 1.38 m tall, so its cabin rises above the single beam (1.35 m above the ground), and
+  the CPU preset's range stops at 40 m, where the 0.4 deg beam still puts several points on a car: 97 % of the
+  cars in range carry single-beam points, and the single-beam model already reaches ~85 3D AP@0.5 (paper,
   Virtual KITTI to 70 m with heavy occlusion: 39.9). Curtains cannot add much where little is missing.
-- **Curtains do go where the detector is uncertain**: DP curtains reach several times more cars than fixed or
-  random curtains (table above), so planning and simulation work as intended. But the entropy peaks at anchor
-  centres, i.e. the middle of a car, where the visible surface is not; with the 3 m baseline the sheet is only a
-  few centimetres thick at 10 m, so a curtain through a car's centre returns one thin column on its visible side,
-  and most returns land on the ground and walls. At this training budget (1000 steps of batch 2) the detector
-  treats the extra returns as clutter: the best "baseline" is fixed_45, a curtain beyond the detector's 40 m range,
-  i.e. no curtain at all, and AP falls slightly with each curtain.
-- **Why the sweep stops changing after ~3 curtains**: the returns do not change the detector's confidences at the
-  places they reach, so the entropy map, and with it the next DP curtain, repeats; repeating a curtain adds the
-  same points (the voxel mean is unchanged), so AP stays constant.
+- **Curtains do go where the detector is uncertain**: DP curtains reach 36 % of the cars against 13 % for a
+  fixed 15 m curtain and 18 % for random ones, so planning and simulation work as intended. But the entropy
+  peaks at anchor centres, i.e. the middle of a car, where the visible surface is not; with the 3 m baseline
+  the sheet is only a few centimetres thick at 10 m, so a curtain through a car's centre returns one thin
+  column on its visible side, and most returns land on the ground and walls. At this training budget
+  (1000 steps of batch 2) the detector treats the extra returns as clutter: the best "baseline" is fixed_45,
+  a curtain beyond the detector's 40 m range, i.e. no curtain at all, and AP falls slightly with each curtain.
+- **When the first look does miss cars, entropy does not point at them.** The two investigations take away
+  what the single beam sees. With a 4x coarser beam the curtain model holds its AP as curtains are added
+  while a single-beam-only model falls when curtain returns appear (it never saw them), but no curtain gain
+  appears. With lower cars (1.2-1.6 m) 31 % of the cars in range have no single-beam point at all, and the
+  curtain model stays at 64.5-64.7 3D AP@0.5 for 0..3 curtains: the DP's curtains reach only 11 % of those
+  unseen cars, fewer than random (18 %) or greedy (21 %) curtains. The detector is confidently negative
+  where it has no points, so the entropy there is low and the DP spends its curtain on the cars it already
+  sees. This is a property of entropy-guided placement with a first look that returns nothing on an object,
+  not a bug; the paper's Virtual KITTI cars are mostly partially seen (a few beam points at long range),
+  which is where uncertainty is high.
+- **Why the sweep stops changing after ~3 curtains**: the returns do not change the detector's confidences at
+  the places they reach, so the entropy map, and with it the next DP curtain, repeats; repeating a curtain
+  adds the same points (the voxel mean is unchanged), so AP stays constant.
 - **Offline vs online**: the offline model's curtains come from the initial weights, whose entropy map is flat
-  (every anchor at the prior), so its curtains are essentially arbitrary; since curtains barely matter here, the
-  collapse the paper reports (≈1 % mAP) does not appear.
-- **Noise costs more than in the paper** because our preset (the authors had none) is harsh for a detector that
-  already treats curtain returns as clutter: 10 % spurious returns are spread over whole illuminated columns, far
-  from any surface, and the model never saw noise in training (`synthetic_noise10` trains with it; not run here).
-- **Bugs ruled out by tests**: GT against itself gives 100 AP through the same conversion code; the simulator is
-  tested against analytic walls, planes and boxes; the DP against brute force; online generation is tested to use
-  the current weights; frames are shared by the LiDAR and the curtain (the figures show returns on the cars).
-- **What would test the claims properly**: the paper's scale (70.4 m range, full resolution, ~15k steps of batch 6
-  on a GPU: `+experiment=vkitti_3curtains`), or synthetic data with far and occluded cars that the single beam
-  misses (generator knobs `max_forward`, `parked_per_side`, `car_height`). Not done here for lack of time.
+  (every anchor at the prior), so its curtains are essentially arbitrary; since curtains barely matter here,
+  the collapse the paper reports (≈1 % mAP) does not appear.
+- **Noise costs more than in the paper** because our preset (the authors had none) is harsh for a detector
+  that already treats curtain returns as clutter: 10 % spurious returns are spread over whole illuminated
+  columns, far from any surface, and the model never saw noise in training (`synthetic_noise10` trains with
+  it; not run here).
+- **Bugs ruled out by tests**: GT against itself gives 100 AP through the same conversion code; the simulator
+  is tested against analytic walls, planes and boxes; the DP against brute force; online generation is tested
+  to use the current weights; frames are shared by the LiDAR and the curtain (the figures show returns on the
+  cars). The whole study re-runs bit for bit from a fresh clone (section "Re-run").
+- **What would test the claims properly**: the paper's scale (70.4 m range, full resolution, ~15k steps of
+  batch 6 on a GPU: `+experiment=vkitti_3curtains`), where far cars are partially seen; here that is out of
+  reach of a 2-core CPU.
 """
 
 
@@ -259,10 +272,12 @@ def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, i
         for k in range(len(dp_s)):
             lines.append(f"| {k} | {dp_s[k]['3d/moderate/iou0.5/R11']:.1f} | {sb_s[k]['3d/moderate/iou0.5/R11']:.1f} | "
                          f"{dp_s[k]['3d/moderate/iou0.7/R11']:.1f} | {sb_s[k]['3d/moderate/iou0.7/R11']:.1f} |")
-    diagnostics = out / "curtain_diagnostics.txt"
-    if diagnostics.exists():
-        lines += ["", "## Investigation: where the curtains land", "", f"`{commands['diagnostics']}` (3 curtains per frame, the dp3_s0 detector):",
-                  "", "```", diagnostics.read_text().strip(), "```", "", INVESTIGATION]
+    for name, detector in (("diagnostics", "dp3_s0, default data"), ("diagnostics_lowcars", "lowcars_dp3_s0, low-car data")):
+        diagnostics = out / f"curtain_{name}.txt"
+        if diagnostics.exists():
+            lines += ["", f"## Investigation: where the curtains land ({detector})", "",
+                      f"`{commands[name]}` (3 curtains per frame, 40 test frames):", "", "```", diagnostics.read_text().strip(), "```"]
+    lines += ["", INVESTIGATION]
     if reference is not None and main:
         lines += ["", *compare(runs, reference / "runs", spread)]
     lines += ["", "## Commands", "", "```"] + [f"{n}: {c}" for n, c in commands.items()] + ["```", ""]
@@ -284,12 +299,17 @@ def main() -> None:
     runs = args.out / "runs"
     shown = runs.relative_to(ROOT) if runs.is_relative_to(ROOT) else runs  # paths in the report, as typed
     plan = jobs(args.seeds, args.steps)
-    commands = {n: " ".join(["python -m lc_active.train", *o, f"hydra.run.dir={shown / n}"]) for n, o in plan.items()}
+    # shell-quoted, so that each line can be pasted as it stands
+    commands = {n: "python -m lc_active.train " + shlex.join([*o, f"hydra.run.dir={shown / n}"]) for n, o in plan.items()}
     eval_cmd = ["python -m lc_active.evaluate", "+experiment=synthetic_3curtains", f"ckpt_path={shown / 'dp3_s0' / 'checkpoints' / 'last.ckpt'}",
                 "eval_curtains=3", f"hydra.run.dir={shown / 'eval_dp3_s0'}"]
-    commands["eval_dp3_s0"] = " ".join(eval_cmd)
-    diag_cmd = ["benchmarks/curtain_diagnostics.py", "--ckpt", str(shown / "dp3_s0" / "checkpoints" / "last.ckpt"), "--frames", "40"]
-    commands["diagnostics"] = " ".join(["python", *diag_cmd, ">", str(args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out) + "/curtain_diagnostics.txt"])
+    commands["eval_dp3_s0"] = eval_cmd[0] + " " + shlex.join(eval_cmd[1:])
+    shown_out = args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out
+    diag_cmds = {f"diagnostics{suffix}": ["benchmarks/curtain_diagnostics.py", "--ckpt", str(shown / run_name / "checkpoints" / "last.ckpt"),
+                                          "--frames", "40", *extra]
+                 for suffix, run_name, extra in (("", "dp3_s0", []), ("_lowcars", "lowcars_dp3_s0", LOW_CARS))}
+    for name, cmd in diag_cmds.items():
+        commands[name] = shlex.join(["python", *cmd]) + f" > {shown_out}/curtain_{name}.txt"
     start = time.time()
     if not args.report_only:
         selected = [n for n in plan if not args.only or n in args.only]
@@ -302,11 +322,11 @@ def main() -> None:
         if (not args.only or "eval_dp3_s0" in args.only) and (runs / "dp3_s0" / "checkpoints" / "last.ckpt").exists():
             cmd = [sys.executable, "-m", "lc_active.evaluate", *eval_cmd[1:]]
             run("eval_dp3_s0", cmd, runs / "eval_dp3_s0", runs / "eval_dp3_s0.log")
-        diagnostics = args.out / "curtain_diagnostics.txt"
-        if (not args.only or "diagnostics" in args.only) and (runs / "dp3_s0" / "checkpoints" / "last.ckpt").exists():
-            env = {**os.environ, "OMP_NUM_THREADS": "1", "WANDB_MODE": "disabled"}
-            result = subprocess.run([sys.executable, *diag_cmd], capture_output=True, text=True, env=env, cwd=ROOT, check=True)
-            diagnostics.write_text(result.stdout)
+        env = {**os.environ, "OMP_NUM_THREADS": "1", "WANDB_MODE": "disabled"}
+        for name, cmd in diag_cmds.items():
+            if (not args.only or name in args.only) and (ROOT / cmd[2]).exists():
+                result = subprocess.run([sys.executable, *cmd], capture_output=True, text=True, env=env, cwd=ROOT, check=True)
+                (args.out / f"curtain_{name}.txt").write_text(result.stdout)
     wall_file = runs / "study_wall_time_s.txt"
     if args.report_only and wall_file.exists():
         wall = float(wall_file.read_text())
