@@ -226,7 +226,7 @@ planner:
   utility_tol: 1.0e-06
 trainer:
   _target_: lightning.pytorch.Trainer
-  default_root_dir: /work/main/results/runs/dp3_s1
+  default_root_dir: /tmp/fresh/results_rerun/runs/dp3_s1
   accelerator: cpu
   devices: 1
   max_steps: 1000
@@ -242,7 +242,7 @@ trainer:
 logger:
   csv:
     _target_: lightning.pytorch.loggers.CSVLogger
-    save_dir: /work/main/results/runs/dp3_s1
+    save_dir: /tmp/fresh/results_rerun/runs/dp3_s1
     name: csv
 callbacks:
   val_sweep:
@@ -261,17 +261,18 @@ callbacks:
     - test
   checkpoint:
     _target_: lightning.pytorch.callbacks.ModelCheckpoint
-    dirpath: /work/main/results/runs/dp3_s1/checkpoints
+    dirpath: /tmp/fresh/results_rerun/runs/dp3_s1/checkpoints
     save_last: true
     every_n_train_steps: 250
   lr_monitor:
     _target_: lightning.pytorch.callbacks.LearningRateMonitor
     logging_interval: step
 paths:
-  output_dir: /work/main/results/runs/dp3_s1
+  output_dir: /tmp/fresh/results_rerun/runs/dp3_s1
   data_dir: data
 task_name: synthetic_3curtains
 seed: 1
+threads: null
 max_curtains: 3
 generation: online
 noise: null

@@ -220,7 +220,7 @@ planner:
   min_depth_m: 5.0
 trainer:
   _target_: lightning.pytorch.Trainer
-  default_root_dir: /work/main/results/runs/frontoparallel_uncertainty_s0
+  default_root_dir: /tmp/fresh/results_rerun/runs/frontoparallel_uncertainty_s0
   accelerator: cpu
   devices: 1
   max_steps: 1000
@@ -236,7 +236,7 @@ trainer:
 logger:
   csv:
     _target_: lightning.pytorch.loggers.CSVLogger
-    save_dir: /work/main/results/runs/frontoparallel_uncertainty_s0
+    save_dir: /tmp/fresh/results_rerun/runs/frontoparallel_uncertainty_s0
     name: csv
 callbacks:
   val_sweep:
@@ -255,14 +255,14 @@ callbacks:
     - test
   checkpoint:
     _target_: lightning.pytorch.callbacks.ModelCheckpoint
-    dirpath: /work/main/results/runs/frontoparallel_uncertainty_s0/checkpoints
+    dirpath: /tmp/fresh/results_rerun/runs/frontoparallel_uncertainty_s0/checkpoints
     save_last: true
     every_n_train_steps: 250
   lr_monitor:
     _target_: lightning.pytorch.callbacks.LearningRateMonitor
     logging_interval: step
 paths:
-  output_dir: /work/main/results/runs/frontoparallel_uncertainty_s0
+  output_dir: /tmp/fresh/results_rerun/runs/frontoparallel_uncertainty_s0
   data_dir: data
 task_name: synthetic_frontoparallel_uncertainty
 seed: 0

@@ -272,6 +272,7 @@ paths:
   data_dir: ${oc.env:DATADIR,data}
 task_name: synthetic_3curtains
 seed: 1
+threads: null
 max_curtains: 3
 generation: online
 noise: null

@@ -301,7 +301,7 @@ callbacks:
         depth_max_m: 60.0
     _target_: lc_active.callbacks.timing.Timing
     _recursive_: false
-    num_frames: 20
+    num_frames: 40
     max_curtains: 3
   noise_sweep:
     _target_: lc_active.callbacks.sweep.CurtainSweep
@@ -326,4 +326,4 @@ noise: null
 eval_curtains: 3
 uncertainty_reduce: mean
 test: true
-ckpt_path: /work/main/results/runs/dp3_s0/checkpoints/last.ckpt
+ckpt_path: results_rerun/runs/dp3_s0/checkpoints/last.ckpt

@@ -1,3 +1,3 @@
 - +experiment=synthetic_3curtains
-- ckpt_path=/work/main/results/runs/dp3_s0/checkpoints/last.ckpt
+- ckpt_path=results_rerun/runs/dp3_s0/checkpoints/last.ckpt
 - eval_curtains=3

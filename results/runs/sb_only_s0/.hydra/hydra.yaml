@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/main/results/runs/sb_only_s0
+    dir: results_rerun/runs/sb_only_s0
   sweep:
     dir: multirun/${task_name}/${now:%Y-%m-%d_%H-%M-%S}
     subdir: ${hydra.job.num}
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/main/results/runs/sb_only_s0
+    - hydra.run.dir=results_rerun/runs/sb_only_s0
     - hydra.mode=RUN
     task:
     - +experiment=synthetic_sb_only
@@ -132,18 +132,18 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/main
+    cwd: /tmp/fresh
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /work/main/conf
+    - path: /tmp/fresh/conf
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/main/results/runs/sb_only_s0
+    output_dir: /tmp/fresh/results_rerun/runs/sb_only_s0
     choices:
       experiment: synthetic_sb_only
       hydra: default

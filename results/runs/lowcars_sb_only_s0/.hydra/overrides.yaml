@@ -1,0 +1,5 @@
+- +experiment=synthetic_sb_only
+- eval_curtains=3
+- data.train_dataset.root=${oc.env:DATADIR,data}/synthetic_lowcars
+- data.prepare.generator.car_height=[1.2,1.6]
+- trainer.max_steps=1000
