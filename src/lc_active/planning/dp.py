@@ -155,7 +155,7 @@ def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tenso
     keys = torch.full((S + 1, batch), float("-inf"), dtype=torch.float64, device=dev)  # row S: pad
     head = keys[:S]
     head.copy_(rewards[L1] if init is None else init)
-    lib = native.kernel() if dev.type == "cpu" else None
+    lib = native.kernel() if dev.type == "cpu" and tables.width < 2**15 else None  # slots are int16 there
     if lib is not None:
         slots = native.backward(lib, keys, tables.first, tables.offset, tables.edge, rewards, src, own)
     else:
