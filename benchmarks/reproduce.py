@@ -159,7 +159,7 @@ def compare(runs: Path, reference: Path, spread: float) -> list[str]:
         return []
     worst = max(d[0] for _, d in rows)
     lines = [f"## Re-run against `{reference}`", "",
-             f"The same commands re-run (fresh clone) against the runs in `{reference}`: the largest change of 3D AP@0.5 "
+             f"This study's runs against the same runs in `{reference}`: the largest change of 3D AP@0.5 "
              f"over all runs and curtain counts is {worst:.1f} points, against a seed-to-seed spread of {spread:.1f} "
              f"({'within' if worst <= spread else 'NOT within'} the spread).", "",
              "| run | max abs. change 3D@0.5 | BEV@0.5 | 3D@0.7 |", "|---|---|---|---|"]
