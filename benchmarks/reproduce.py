@@ -33,7 +33,8 @@ BASELINES = ("random", "fixed_15", "fixed_30", "fixed_45", "greedy_random", "gre
 PAPER_VKITTI_3D05 = (39.9, 58.0, 60.9, 68.5)  # paper Table 1: Virtual KITTI 3D AP@0.5 after 0..3 curtains
 LOW_CARS = ["data.train_dataset.root=${oc.env:DATADIR,data}/synthetic_lowcars", "data.prepare.generator.car_height=[1.2,1.6]"]
 INVESTIGATIONS = {"sparse": "a sparser first look (single beam at 1.6 deg instead of 0.4 deg)",
-                  "lowcars": "lower cars (1.2-1.6 m; those under 1.35 m get no single-beam point)"}
+                  "lowcars": "lower cars (1.2-1.6 m; those under 1.35 m get no single-beam point)",
+                  "long": "a longer training (1.5x the steps, the main job's default)"}
 
 
 INVESTIGATION = """What the numbers say about each failed claim (scale, data or bug):
@@ -94,6 +95,10 @@ def jobs(seeds: list[int], steps: int) -> dict[str, list[str]]:
     for name, extra in (("sparse", ["lidar.azimuth_resolution_deg=1.6"]), ("lowcars", LOW_CARS)):
         out[f"{name}_dp3_s0"] = ["+experiment=synthetic_3curtains", "eval_curtains=3", *extra, *common]
         out[f"{name}_sb_only_s0"] = ["+experiment=synthetic_sb_only", "eval_curtains=3", *extra, *common]
+    # (c) the training budget: 1.5x the steps (the main job's default), two seeds for the curtain model
+    longer = [f"trainer.max_steps={round(1.5 * steps)}"]
+    out.update({f"long_dp3_s{s}": ["+experiment=synthetic_3curtains", f"seed={s}", *longer] for s in seeds})
+    out["long_sb_only_s0"] = ["+experiment=synthetic_sb_only", *longer]
     return out
 
 
@@ -262,16 +267,18 @@ def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, i
     for claim, held, numbers in claims:
         lines.append(f"- **{claim}**: {'holds' if held else 'does NOT hold'} here. {numbers}.")
     for tag, title in INVESTIGATIONS.items():
-        paths = [runs / f"{tag}_{n}_s0" / "sweep_test.csv" for n in ("dp3", "sb_only")]
-        if not all(p.exists() for p in paths):
+        curtain_runs = [read_sweep(p) for p in sorted(runs.glob(f"{tag}_dp3_s*/sweep_test.csv"))]
+        sb = runs / f"{tag}_sb_only_s0" / "sweep_test.csv"
+        if not curtain_runs or not sb.exists():
             continue
-        dp_s, sb_s = (read_sweep(p) for p in paths)
+        sb_s = read_sweep(sb)
+        seeds_note = f" (mean ± std over {len(curtain_runs)} seeds)" if len(curtain_runs) > 1 else ""
         lines += ["", f"## Investigation: {title}", "",
-                  "| curtains | 3-curtain model 3D@0.5 | single-beam-only model 3D@0.5 | 3-curtain model 3D@0.7 | single-beam-only model 3D@0.7 |",
+                  f"| curtains | 3-curtain model 3D@0.5{seeds_note} | single-beam-only model 3D@0.5 | 3-curtain model 3D@0.7 | single-beam-only model 3D@0.7 |",
                   "|---|---|---|---|---|"]
-        for k in range(len(dp_s)):
-            lines.append(f"| {k} | {dp_s[k]['3d/moderate/iou0.5/R11']:.1f} | {sb_s[k]['3d/moderate/iou0.5/R11']:.1f} | "
-                         f"{dp_s[k]['3d/moderate/iou0.7/R11']:.1f} | {sb_s[k]['3d/moderate/iou0.7/R11']:.1f} |")
+        for k in range(min(len(sb_s), *(len(r) for r in curtain_runs))):
+            lines.append(f"| {k} | {fmt([r[k]['3d/moderate/iou0.5/R11'] for r in curtain_runs])} | {sb_s[k]['3d/moderate/iou0.5/R11']:.1f} | "
+                         f"{fmt([r[k]['3d/moderate/iou0.7/R11'] for r in curtain_runs])} | {sb_s[k]['3d/moderate/iou0.7/R11']:.1f} |")
     for name, detector in (("diagnostics", "dp3_s0, default data"), ("diagnostics_lowcars", "lowcars_dp3_s0, low-car data")):
         diagnostics = out / f"curtain_{name}.txt"
         if diagnostics.exists():
