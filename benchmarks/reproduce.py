@@ -61,6 +61,9 @@ INVESTIGATION = """What the numbers say about each failed claim (scale, data or 
   sees. This is a property of entropy-guided placement with a first look that returns nothing on an object,
   not a bug; the paper's Virtual KITTI cars are mostly partially seen (a few beam points at long range),
   which is where uncertainty is high.
+- **Not the training budget either**: with 1.5x the steps both models get better (3D AP@0.5 at 0 curtains:
+  curtain model 85.6 -> 93.7, single-beam-only model 84.8 -> 96.3), but curtains still add nothing
+  (93.7 / 93.5 / 93.6 / 93.6 after 0..3) and the single-beam-only model stays ahead.
 - **Why the sweep stops changing after ~3 curtains**: the returns do not change the detector's confidences at
   the places they reach, so the entropy map, and with it the next DP curtain, repeats; repeating a curtain
   adds the same points (the voxel mean is unchanged), so AP stays constant.
@@ -74,7 +77,10 @@ INVESTIGATION = """What the numbers say about each failed claim (scale, data or 
 - **Bugs ruled out by tests**: GT against itself gives 100 AP through the same conversion code; the simulator
   is tested against analytic walls, planes and boxes; the DP against brute force; online generation is tested
   to use the current weights; frames are shared by the LiDAR and the curtain (the figures show returns on the
-  cars). The whole study re-runs bit for bit from a fresh clone (section "Re-run").
+  cars). The whole study re-runs bit for bit from a fresh clone (section "Re-run"), with one torch thread per
+  job as here; another thread count changes float reduction order and so the numbers, within the seed
+  spread (the main job at the default thread count, seed 0, 1500 steps: 94.2 3D AP@0.5 at 0 curtains against
+  92.5 for `long_dp3_s0`).
 - **What would test the claims properly**: the paper's scale (70.4 m range, full resolution, ~15k steps of
   batch 6 on a GPU: `+experiment=vkitti_3curtains`), where far cars are partially seen; here that is out of
   reach of a 2-core CPU.

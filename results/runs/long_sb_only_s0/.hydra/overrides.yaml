@@ -1,0 +1,2 @@
+- +experiment=synthetic_sb_only
+- trainer.max_steps=1500
