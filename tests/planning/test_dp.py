@@ -199,6 +199,7 @@ def test_native_kernel_and_torch_recursion_give_the_same_plans(vkitti_device, mo
 def test_native_kernel_builds_here_even_without_its_cache_and_falls_back_without_a_compiler(monkeypatch, tmp_path):
     if shutil.which(os.environ.get("CC", "cc")) is None:
         pytest.skip("no C compiler on this machine")
+    monkeypatch.setenv("LC_ACTIVE_NATIVE", "1")
     assert native.kernel() is not None  # CI must exercise the compiled path
     blocked = tmp_path / "a-file"
     blocked.write_text("")

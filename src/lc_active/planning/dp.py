@@ -33,6 +33,7 @@ from __future__ import annotations
 import abc
 import math
 from dataclasses import dataclass
+from typing import Optional
 
 import torch
 
@@ -160,12 +161,10 @@ def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tenso
         slots = native.backward(lib, keys, tables.first, tables.offset, tables.edge, rewards, src, own)
     else:
         best = torch.empty(L1, S, batch, dtype=torch.float64, device=dev)  # amax per layer, slot code included
-        if own is None:
-            if src is not None:  # one shared table read through src (nearest sampling): gather it up front
-                rewards = rewards[0][src[:L1]]
-            _backward_pass(keys, best, tables.index, tables.cost, rewards, tables.width)
-        else:  # per layer, so that the (L1, S, B) state rewards are never materialised
-            _backward_pass_gathered(keys, best, tables.index, tables.cost, rewards, src, own, tables.width)
+        if own is None and src is not None:  # one shared table read through src (nearest sampling):
+            rewards, src = rewards[0][src[:L1]], None  # one gather up front saves an op per layer
+        # with own (the pair DP) the rewards are gathered per layer: (L1, S, B) is never materialised
+        _backward_pass(keys, best, tables.index, tables.cost, rewards, tables.width, src, own)
     top, start = head.max(0)
     dead = top == float("-inf")
     if dead.any():
@@ -182,14 +181,18 @@ def _lex_dp(tables: _Tables, rewards: torch.Tensor, batch: int, src: torch.Tenso
 
 
 @torch.jit.script
-def _backward_pass(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, cost: torch.Tensor, rewards: torch.Tensor, width: int) -> None:
-    """The torch backward recursion of ``_lex_dp`` (rewards (L, S, B) of the states themselves), in place.
+def _backward_pass(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, cost: torch.Tensor, rewards: torch.Tensor,
+                   width: int, src: Optional[torch.Tensor] = None, own: Optional[torch.Tensor] = None) -> None:
+    """The torch backward recursion of ``_lex_dp``, in place; state rewards as there (``rewards[layer]``
+    itself without ``src``; ``rewards[0]`` for every layer if it holds one table).
 
     TorchScript removes the Python interpreter from the per-ray loop (about 2.5x faster at batch 1 on CPU
-    than plain Python); one ray costs five tensor ops: gather, subtract, amax, floor, add.
+    than plain Python); one ray costs five tensor ops (gather, subtract, amax, floor, add), two more when
+    the rewards are gathered per layer.
     """
     num_layers, states, batch = best.shape
     head = keys[:states]
+    shared = rewards.shape[0] == 1
     for i in range(num_layers):
         layer = num_layers - 1 - i
         cand = torch.index_select(keys, 0, index[layer])  # (W*S, B)
@@ -200,26 +203,11 @@ def _backward_pass(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, 
             cand.sub_(cost[layer])
             torch.amax(cand.view(width, states, batch), 0, out=out)
         torch.floor(out, out=head)
-        head.add_(rewards[layer])
-
-
-@torch.jit.script
-def _backward_pass_gathered(keys: torch.Tensor, best: torch.Tensor, index: torch.Tensor, cost: torch.Tensor,
-                            rewards: torch.Tensor, src: torch.Tensor, own: torch.Tensor, width: int) -> None:
-    """``_backward_pass`` with state rewards ``rewards[l, src[l, s]] - own[l, s]`` gathered per layer
-    (``rewards[0]`` for every layer if it holds one table)."""
-    num_layers, states, batch = best.shape
-    head = keys[:states]
-    shared = rewards.shape[0] == 1
-    for i in range(num_layers):
-        layer = num_layers - 1 - i
-        cand = torch.index_select(keys, 0, index[layer])  # (W*S, B)
-        out = best[layer]
-        cand.sub_(cost[layer])
-        torch.amax(cand.view(width, states, batch), 0, out=out)
-        torch.floor(out, out=head)
         table = rewards[0] if shared else rewards[layer]
-        head.add_(torch.index_select(table, 0, src[layer]).sub_(own[layer].unsqueeze(-1)))
+        reward = table if src is None else torch.index_select(table, 0, src[layer])
+        if own is not None:
+            reward = reward - own[layer].unsqueeze(-1)
+        head.add_(reward)
 
 
 @torch.jit.script
