@@ -126,16 +126,20 @@ def prepare_data(plan: dict[str, list[str]]) -> None:
                 instantiate(cfg.data.prepare, root=str(root))()
 
 
+def job_env() -> dict[str, str]:
+    """Environment of every job: one torch thread (see the module docstring), no wandb."""
+    return {**os.environ, "OMP_NUM_THREADS": "1", "WANDB_MODE": "disabled"}
+
+
 def run(name: str, cmd: list[str], out: Path, log: Path) -> float:
     if (out / "sweep_test.csv").exists() or (out / "timing.csv").exists():
         return 0.0
     out.mkdir(parents=True, exist_ok=True)
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "WANDB_MODE": "disabled"}
     start = time.time()
     with open(log, "w") as f:
         f.write(" ".join(cmd) + "\n")
         f.flush()
-        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=env, cwd=ROOT)
+        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=job_env(), cwd=ROOT)
     if proc.returncode != 0:
         raise RuntimeError(f"{name} failed (exit {proc.returncode}); see {log}")
     print(f"finished {name} in {time.time() - start:.0f} s", flush=True)
@@ -310,17 +314,18 @@ def main() -> None:
     parser.add_argument("--compare", type=Path, help="an earlier study's folder (e.g. results) to compare the runs against")
     args = parser.parse_args()
     runs = args.out / "runs"
-    shown = runs.relative_to(ROOT) if runs.is_relative_to(ROOT) else runs  # paths in the report, as typed
+    shown_out = args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out  # paths in the report, as typed
+    shown = shown_out / "runs"
     plan = jobs(args.seeds, args.steps)
     # shell-quoted, so that each line can be pasted as it stands
     commands = {n: "python -m lc_active.train " + shlex.join([*o, f"hydra.run.dir={shown / n}"]) for n, o in plan.items()}
     eval_cmd = ["python -m lc_active.evaluate", "+experiment=synthetic_3curtains", f"ckpt_path={shown / 'dp3_s0' / 'checkpoints' / 'last.ckpt'}",
                 "eval_curtains=3", f"hydra.run.dir={shown / 'eval_dp3_s0'}"]
     commands["eval_dp3_s0"] = eval_cmd[0] + " " + shlex.join(eval_cmd[1:])
-    shown_out = args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out
-    diag_cmds = {f"diagnostics{suffix}": ["benchmarks/curtain_diagnostics.py", "--ckpt", str(shown / run_name / "checkpoints" / "last.ckpt"),
-                                          "--frames", "40", *extra]
-                 for suffix, run_name, extra in (("", "dp3_s0", []), ("_lowcars", "lowcars_dp3_s0", LOW_CARS))}
+    # curtain diagnostics: name -> (the run whose detector is used, extra overrides)
+    diagnostics = {"diagnostics": ("dp3_s0", []), "diagnostics_lowcars": ("lowcars_dp3_s0", LOW_CARS)}
+    diag_cmds = {name: ["benchmarks/curtain_diagnostics.py", "--ckpt", str(shown / run_name / "checkpoints" / "last.ckpt"), "--frames", "40", *extra]
+                 for name, (run_name, extra) in diagnostics.items()}
     for name, cmd in diag_cmds.items():
         commands[name] = shlex.join(["python", *cmd]) + f" > {shown_out}/curtain_{name}.txt"
     start = time.time()
@@ -335,10 +340,9 @@ def main() -> None:
         if (not args.only or "eval_dp3_s0" in args.only) and (runs / "dp3_s0" / "checkpoints" / "last.ckpt").exists():
             cmd = [sys.executable, "-m", "lc_active.evaluate", *eval_cmd[1:]]
             run("eval_dp3_s0", cmd, runs / "eval_dp3_s0", runs / "eval_dp3_s0.log")
-        env = {**os.environ, "OMP_NUM_THREADS": "1", "WANDB_MODE": "disabled"}
         for name, cmd in diag_cmds.items():
-            if (not args.only or name in args.only) and (ROOT / cmd[2]).exists():
-                result = subprocess.run([sys.executable, *cmd], capture_output=True, text=True, env=env, cwd=ROOT, check=True)
+            if (not args.only or name in args.only) and (runs / diagnostics[name][0] / "checkpoints" / "last.ckpt").exists():
+                result = subprocess.run([sys.executable, *cmd], capture_output=True, text=True, env=job_env(), cwd=ROOT, check=True)
                 (args.out / f"curtain_{name}.txt").write_text(result.stdout)
     wall_file = runs / "study_wall_time_s.txt"
     if args.report_only and wall_file.exists():
