@@ -1,10 +1,11 @@
 """Where do curtains land? Per planner: returns per curtain, the share on GT cars, and the cars they reach.
 
     python benchmarks/curtain_diagnostics.py --ckpt results/runs/dp3_s0/checkpoints/last.ckpt [--frames 30] [OVERRIDE ...]
+    python benchmarks/curtain_diagnostics.py --ckpt synthetic_3curtains --experiment synthetic_visibility --planners dp
 
-For the first test frames of the synthetic data (``+experiment=synthetic_3curtains`` plus any Hydra
-overrides, e.g. another data root), runs the loop with the checkpoint's detector for 3 curtains with each
-planner and prints: curtain returns per curtain, the fraction of returns inside a GT car box (grown by
+For the first test frames of the synthetic data (``+experiment=synthetic_3curtains``, or ``--experiment``'s,
+e.g. another utility, plus any Hydra overrides, e.g. another data root), runs the loop with the checkpoint's
+detector for 3 curtains with each planner and prints: curtain returns per curtain, the fraction of returns inside a GT car box (grown by
 0.3 m), the fraction of GT cars (within the detector range) with at least one single-beam point, with at
 least one curtain return, and of the cars without single-beam points the fraction that a curtain reaches.
 Used by the reproduction report's investigations.
@@ -24,6 +25,7 @@ from conftest import compose_config  # noqa: E402
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
+from lc_active.pretrained import resolve_checkpoint  # noqa: E402
 from lc_active.train import build  # noqa: E402
 
 PLANNERS = ("oracle", "dp", "fixed_15", "random", "frontoparallel_uncertainty", "greedy_minvel")
@@ -31,22 +33,24 @@ PLANNERS = ("oracle", "dp", "fixed_15", "random", "frontoparallel_uncertainty", 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--ckpt", type=Path, required=True)
+    parser.add_argument("--ckpt", required=True, help="a checkpoint file or a shipped model's name")
+    parser.add_argument("--experiment", default="synthetic_3curtains", help="the experiment config the loop is built from")
     parser.add_argument("--frames", type=int, default=30)
     parser.add_argument("--planners", nargs="+", default=list(PLANNERS), help="planner configs to compare")
-    parser.add_argument("overrides", nargs="*", help="Hydra overrides of the synthetic_3curtains configuration")
+    parser.add_argument("overrides", nargs="*", help="Hydra overrides of the experiment's configuration")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    cfg = compose_config(["+experiment=synthetic_3curtains", *args.overrides], Path("/tmp/curtain_diagnostics"))
+    cfg = compose_config([f"+experiment={args.experiment}", *args.overrides], Path("/tmp/curtain_diagnostics"))
     datamodule, module, _ = build(cfg)
     datamodule.setup("test")
-    module.load_state_dict(torch.load(args.ckpt, map_location="cpu", weights_only=False)["state_dict"])
+    module.load_state_dict(torch.load(resolve_checkpoint(args.ckpt), map_location="cpu", weights_only=False)["state_dict"])
     dataset = datamodule.scenes.dataset("test")
     loop = datamodule.loop
     lo, hi = torch.tensor(cfg.model.point_cloud_range[:3]), torch.tensor(cfg.model.point_cloud_range[3:])
-    print(f"{args.frames} test frames, 3 curtains, detector {args.ckpt}")
+    print(f"{args.frames} test frames, 3 curtains, detector {args.ckpt}, loop of +experiment={args.experiment} "
+          f"(utility {loop.utility}, calibration {loop.calibration})")
     print(f"{'planner':<28}{'returns/curtain':>16}{'on GT cars':>12}{'cars w/ LiDAR pt':>18}{'cars w/ curtain pt':>20}"
-          f"{'of those w/o LiDAR pt':>23}")
+          f"{'of those w/o LiDAR pt':>23}{'(reached/cars)':>16}")
     for name in args.planners:
         planner = make_planner(compose_config([f"planner={name}"], Path("/tmp/curtain_diagnostics")).planner, loop.device_model)
         n_ret = n_on = cars = cars_lidar = cars_curtain = hidden = hidden_reached = 0
@@ -71,7 +75,7 @@ def main() -> None:
                 hidden_reached += int((reached & ~seen).sum())
         curtains = 3 * args.frames
         print(f"{name:<28}{n_ret / curtains:>16.0f}{n_on / max(n_ret, 1):>12.1%}{cars_lidar / max(cars, 1):>18.1%}"
-              f"{cars_curtain / max(cars, 1):>20.1%}{hidden_reached / max(hidden, 1):>23.1%}")
+              f"{cars_curtain / max(cars, 1):>20.1%}{hidden_reached / max(hidden, 1):>23.1%}{f'{hidden_reached}/{hidden}':>16}")
 
 
 if __name__ == "__main__":

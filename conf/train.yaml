@@ -26,6 +26,7 @@ eval_curtains: 10        # the curtain sweep evaluates AP after 0..eval_curtains
 uncertainty_reduce: mean # entropy over anchor rotations: mean (paper) | max
 utility: entropy         # what the planner maximises: entropy (paper) | visibility (+ prior entropy where unobserved)
 prior_occupancy: null    # p0 of the visibility utility (conf/experiment/synthetic_visibility.yaml)
+calibration: null        # planner's map from sigmoid(scale*logit + bias): null (paper: raw sigmoid) | {scale: S, bias: B} (Platt scaling, benchmarks/calibration.py; conf/experiment/synthetic_visibility_calibrated.yaml)
 return_feature: intensity  # feature channel of curtain returns: intensity (paper) | one (as LiDAR; an ablation)
 test: true               # run the test-set sweep after training
 ckpt_path: null          # resume from this checkpoint (e.g. ${paths.output_dir}/checkpoints/last.ckpt)

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import torch
 
+from lc_active.calibration import apply_calibration, as_calibration
 from lc_active.geometry.bev import BevGrid
 from lc_active.geometry.frames import cam_to_ego
 from lc_active.sensors.curtain import CurtainSimulator
@@ -41,7 +42,8 @@ class Step:
     Attributes:
         points: (P, 5) the cloud the detector saw (ego frame, see module docstring).
         detections: B dicts ``boxes`` (D, 7) ego and ``scores`` (D,) (only when detections are requested).
-        uncertainty: (B, nx, nz) entropy map in bits on ``grid`` (None at the last step).
+        uncertainty: (B, nx, nz) entropy map in bits on ``grid`` (None at the last step); with a
+            ``calibration`` the entropy of the calibrated probabilities (``lc_active.calibration``).
         utility: (B, nx, nz) the map the planner was given: ``uncertainty`` itself, or with
             ``utility="visibility"`` the visibility-aware utility (``lc_active.visibility``).
         grid: the map's ``BevGrid`` (camera xz).
@@ -76,6 +78,9 @@ class ActivePerception:
         prior_occupancy: p0 of the visibility utility (required with ``utility="visibility"``).
         return_feature: the feature channel of fused curtain returns: ``"intensity"`` (the paper) or
             ``"one"`` (1.0, as LiDAR points; an ablation of how returns enter the detector).
+        calibration: ``None`` (the paper: the map is the entropy of ``sigmoid(logit)``) or ``{scale, bias}``
+            (or a pair): the planner's map is the entropy of ``sigmoid(scale * logit + bias)`` (Platt scaling,
+            ``lc_active.calibration``); the detections and their scores are not changed.
     """
 
     def __init__(
@@ -88,6 +93,7 @@ class ActivePerception:
         utility: str = "entropy",
         prior_occupancy: float | None = None,
         return_feature: str = "intensity",
+        calibration=None,
     ) -> None:
         if return_feature not in ("intensity", "one"):
             raise ValueError(f"return_feature must be 'intensity' or 'one', got {return_feature!r}")
@@ -103,6 +109,7 @@ class ActivePerception:
         self.utility = utility
         self.prior_occupancy = prior_occupancy
         self.return_feature = return_feature
+        self.calibration = as_calibration(calibration)
 
     @property
     def device_model(self):
@@ -194,7 +201,8 @@ class ActivePerception:
                         step.detections = detector.predict(outputs)
                 if not last:
                     with self._timer(timings, "uncertainty", sync):
-                        step.uncertainty, step.grid = uncertainty_map(outputs["cls_logits"], detector.anchors, self.uncertainty_reduce)
+                        logits = apply_calibration(outputs["cls_logits"], self.calibration)  # the planner's map only
+                        step.uncertainty, step.grid = uncertainty_map(logits, detector.anchors, self.uncertainty_reduce)
                         step.utility = step.uncertainty
                         if self.utility == "visibility":
                             seen = observed_cells(lidar_points, batch, step.grid, executed)

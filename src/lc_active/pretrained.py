@@ -29,7 +29,8 @@ __all__ = ["PRETRAINED_DIR", "available", "resolve_checkpoint", "read_record", "
 PRETRAINED_DIR = Path(__file__).resolve().parent / "pretrained"
 RECORDED_GROUPS = ("model", "sensor", "lidar", "curtain")  # what a checkpoint's weights and inputs depend on
 GENERATOR_KEY = "data.prepare.generator"
-RUN_KEYS = ("sensor", "lidar", "curtain", "planner", "noise", "uncertainty_reduce", "utility", "prior_occupancy", "return_feature")
+RUN_KEYS = ("sensor", "lidar", "curtain", "planner", "noise", "uncertainty_reduce", "utility", "prior_occupancy",
+            "return_feature", "calibration")
 FEW_FRAMES, FEW_CURTAINS = 8, 1  # the quick check: AP on the first test frames after 0 and 1 curtains
 
 

@@ -38,7 +38,7 @@ def build_loop(cfg: DictConfig, planner_cfg: DictConfig | None = None) -> Active
     noise = CurtainNoise.preset(cfg.noise) if cfg.noise else None
     return ActivePerception(instantiate(cfg.lidar), simulator, planner, noise, cfg.uncertainty_reduce,
                             cfg.get("utility") or "entropy", cfg.get("prior_occupancy"),
-                            cfg.get("return_feature") or "intensity")
+                            cfg.get("return_feature") or "intensity", cfg.get("calibration"))
 
 
 def build(cfg: DictConfig) -> tuple[ActiveDataModule, ActiveDetectorModule, L.Trainer]:

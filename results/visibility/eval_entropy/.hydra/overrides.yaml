@@ -1,0 +1,4 @@
+- +experiment=synthetic_3curtains
+- ckpt_path=synthetic_3curtains
+- eval_curtains=3
+- callbacks=default

@@ -1,0 +1,4 @@
+- +experiment=synthetic_visibility
+- ckpt_path=synthetic_3curtains
+- eval_curtains=3
+- callbacks=default
