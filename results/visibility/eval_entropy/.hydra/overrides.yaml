@@ -1,4 +1,0 @@
-- +experiment=synthetic_3curtains
-- ckpt_path=synthetic_3curtains
-- eval_curtains=3
-- callbacks=default

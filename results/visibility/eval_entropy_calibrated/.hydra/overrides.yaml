@@ -1,5 +1,0 @@
-- +experiment=synthetic_3curtains
-- 'calibration={scale: 2.2283, bias: 0.3761}'
-- ckpt_path=synthetic_3curtains
-- eval_curtains=3
-- callbacks=default

@@ -1,4 +1,0 @@
-- +experiment=synthetic_visibility
-- ckpt_path=synthetic_3curtains
-- eval_curtains=3
-- callbacks=default
