@@ -2,6 +2,7 @@
 
     python benchmarks/calibration.py --ckpt CKPT_OR_SHIPPED_NAME [--frames 100] [--curtains 3] [overrides ...]
     python benchmarks/calibration.py --ckpt CKPT --split test --apply SCALE BIAS   # check a fit on other frames
+    python benchmarks/calibration.py --ckpt CKPT --write fit.json   # also write {"scale": S, "bias": B} (benchmarks/reproduce.py)
 
 For the first ``--frames`` frames of ``--split`` (default ``val``; never fit on the test split) of the configured
 data (default: the synthetic main job), runs the loop with the checkpoint's detector and the configured planner
@@ -15,6 +16,7 @@ rate per probability bin) before and after. The printed ``calibration: {...}`` l
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -52,6 +54,7 @@ def main() -> None:
     parser.add_argument("--curtains", type=int, default=3, help="collect after each of 0..K curtains")
     parser.add_argument("--split", default="val", choices=("train", "val", "test"))
     parser.add_argument("--apply", nargs=2, type=float, metavar=("SCALE", "BIAS"), help="evaluate these values instead of fitting")
+    parser.add_argument("--write", type=Path, help="write the scale and bias (rounded as printed) to this JSON file")
     parser.add_argument("overrides", nargs="*", default=["+experiment=synthetic_3curtains"])
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -72,6 +75,8 @@ def main() -> None:
         scale, bias = fit_platt(logits, labels)
         print(f"fitted: scale = {scale:.4f}, bias = {bias:.4f}")
         print(f"calibration: {{scale: {scale:.4f}, bias: {bias:.4f}}}")
+    if args.write:
+        args.write.write_text(json.dumps({"scale": round(scale, 4), "bias": round(bias, 4)}) + "\n")
     print(f"mean BCE (nats): raw {bce(logits, labels):.5f}, calibrated {bce(logits, labels, scale, bias):.5f}")
     raw, cal = torch.sigmoid(logits.double()), torch.sigmoid(scale * logits.double() + bias)
     print_reliability("raw sigmoid(logit)", raw, labels)

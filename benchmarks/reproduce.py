@@ -1,113 +1,153 @@
-"""Reproduce the paper's claims at CPU scale on the built-in synthetic data, and write ``results/``.
+"""The paper's claims in the new regime (``results/regime.md``), with seeds: trains, evaluates, writes the report.
 
-    python benchmarks/reproduce.py [--jobs 2] [--seeds 0 1] [--steps 1000] [--out results]
+    python benchmarks/reproduce.py [--out results/claims_v2] [--jobs 2] [--steps 1500] [--main-seeds 0 1 2]
+                                   [--seeds 0 1] [--only NAME_OR_FAMILY ...] [--report-only] [--compare DIR]
 
-Generates the synthetic datasets the runs read (once, before the parallel jobs start), trains every model
-the claims need with the real entry point (``python -m lc_active.train``), evaluates the main model with
-noise and timing (``python -m lc_active.evaluate``, ``callbacks=full``), runs
-``benchmarks/curtain_diagnostics.py`` on it, and writes
-``results/report.md`` (tables, claims with numbers, commands, versions, machine) plus its plots. Runs go to
-``results/runs/<name>``; a run whose ``sweep_test.csv`` exists is not repeated, so the study can be run in
-parts (``--only NAME ...``) and the report regenerated from finished runs (``--report-only``).
-Each job runs with one torch thread (``OMP_NUM_THREADS=1``): several single-thread jobs use a 2-core
-machine better than one two-thread job, and do not thrash when they share it.
+Every run uses the real entry points (``python -m lc_active.train`` / ``lc_active.evaluate``) or a benchmark
+script, with one torch thread per job (``OMP_NUM_THREADS=1``: several single-thread jobs use a 2-core machine
+better than one two-thread job, and do not thrash when they share it), and writes under ``<out>/runs``:
+
+* trainings, named ``<family>_s<seed>`` (each trains for ``--steps`` and tests on the held-out test split):
+  ``dp3`` (the main job, ``+experiment=synthetic_3curtains``, 0..10 DP curtains; ``--main-seeds``), ``dp1``
+  (trained and tested with one DP curtain: the paper's Table 2 "Ours"), the seven baseline planners (each
+  trained and tested with its own planner and one curtain), ``sb_only`` and ``offline`` (``--seeds``), and with
+  the first of ``--seeds`` only: ``noise10_trained`` (trained and tested under the 10 % noise preset) and
+  ``oracle3`` (trained and tested with oracle curtains);
+* per main seed, on the ``dp3_s<seed>`` checkpoint: ``eval_dp3_s<seed>_oracle`` (oracle curtains on the same
+  model), ``eval_dp3_s<seed>_noise`` (``callbacks=full``: clean and noisy sweeps; the timing study and the
+  figures for the first main seed only), ``calib_dp3_s<seed>`` (``benchmarks/calibration.py``: Platt scaling
+  on the val split), then with its values ``eval_dp3_s<seed>_visibility``
+  (``+experiment=synthetic_visibility_calibrated``) and ``diag_dp3_s<seed>_{entropy,visibility}``
+  (``benchmarks/curtain_diagnostics.py``: the cars the single beam missed that the curtains reach).
+
+A run whose output exists beside its record ``<name>.run.json`` (wall time, commit, machine; written when it
+finishes) is not repeated, so the study runs in parts (``--only`` run names or families, e.g. ``--only dp3``)
+over several sessions; a run that stopped half-way has no record and starts again. Each report
+(``<out>/report.md``, ``<out>/ap_vs_curtains.png``) is written from the finished runs, lists the remaining
+ones with their commands and marks every missing number "not run yet"; ``--report-only`` only writes it.
+AP is measured as in ``results/regime.md``. A difference is called real only when it exceeds twice the larger
+of the two standard deviations over seeds.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import os
 import platform
+import re
 import shlex
 import subprocess
 import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
+from contextlib import nullcontext
+from dataclasses import dataclass
+from importlib.metadata import version
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-HEAD = ("3d/moderate/iou0.5/R11", "3d/moderate/iou0.7/R11", "bev/moderate/iou0.5/R11", "bev/moderate/iou0.7/R11")
+DEFAULT_OUT = ROOT / "results" / "claims_v2"
+STEPS, MAIN_SEEDS, SEEDS = 1500, [0, 1, 2], [0, 1]  # the main job's budget; seeds of the main model, of the others
+MAIN = "+experiment=synthetic_3curtains"
 BASELINES = ("random", "fixed_15", "fixed_30", "fixed_45", "greedy_random", "greedy_minvel", "frontoparallel_uncertainty")
 PAPER_VKITTI_3D05 = (39.9, 58.0, 60.9, 68.5)  # paper Table 1: Virtual KITTI 3D AP@0.5 after 0..3 curtains
-LOW_CARS = ["data.train_dataset.root=${oc.env:DATADIR,data}/synthetic_lowcars", "data.prepare.generator.car_height=[1.2,1.6]"]
-INVESTIGATIONS = {"sparse": "a sparser first look (single beam at 1.6 deg instead of 0.4 deg)",
-                  "lowcars": "lower cars (1.2-1.6 m; those under 1.35 m get no single-beam point)",
-                  "long": "a longer training (1.5x the steps, the main job's default)"}
+KEY, KEY40 = "3d/moderate/iou0.5/R11", "3d/moderate/iou0.5/R40"
+COLUMNS = [(f"{m}@{t} {ap}", f"{metric}/moderate/iou{t}/{ap}") for ap in ("R11", "R40")
+           for metric, m in (("3d", "3D"), ("bev", "BEV")) for t in ("0.5", "0.7")]
+TRAIN = {  # family -> overrides of python -m lc_active.train (seed, steps and run folder are added)
+    "dp3": [MAIN],
+    "dp1": [MAIN, "max_curtains=1", "eval_curtains=1", "task_name=synthetic_dp1"],
+    **{b: [f"+experiment=synthetic_{b}"] for b in BASELINES},
+    "sb_only": ["+experiment=synthetic_sb_only", "eval_curtains=3"],
+    "offline": ["+experiment=synthetic_offline", "eval_curtains=3"],
+    "noise10_trained": ["+experiment=synthetic_noise10", "eval_curtains=3"],
+    "oracle3": [MAIN, "planner=oracle", "task_name=synthetic_oracle3", "eval_curtains=3"],
+}
+ONE_SEED = ("noise10_trained", "oracle3")  # trained with the first of --seeds only
+# Minutes per run before it has run, on the 2-core machine with two jobs at once: results/regime.md's training
+# wall times at 1500 steps (dp3 15.4, oracle3 13.5, sb_only 10.2 min), plus the test sweep; one-curtain planners
+# between sb_only (K = 0) and dp3 (k ~ U{0..3}); evaluations and scripts from results/visibility.md (~35 s each).
+ESTIMATE_MIN = {"dp3": 17, "dp1": 12, **dict.fromkeys(BASELINES, 12), "sb_only": 11, "offline": 16, "noise10_trained": 17,
+                "oracle3": 14, "eval_oracle": 1.5, "eval_noise": 3, "calib": 1, "eval_visibility": 1.5, "diag_entropy": 2,
+                "diag_visibility": 2}
+SCRIPTS = ("benchmarks/reproduce.py", "benchmarks/calibration.py", "benchmarks/curtain_diagnostics.py")  # code besides src/, conf/
+NOISE_COST = 5.0  # claim 6: noise "costs little" = less than this many points after 3 curtains (the earlier study's bar)
 
 
-INVESTIGATION = """What the numbers say about each failed claim (scale, data or bug):
+@dataclass(frozen=True)
+class Job:
+    """One run: ``python -m <script>`` (an entry point) or ``python <script>`` (a benchmark script)."""
 
-- **Data, first of all: the single beam already sees almost every car.** In the default synthetic streets
-  every car is at least 1.38 m tall, so its cabin rises above the single beam (1.35 m above the ground), and
-  the CPU preset's range stops at 40 m, where the 0.4 deg beam still puts several points on a car: 97 % of the
-  cars in range carry single-beam points, and the single-beam model already reaches ~85 3D AP@0.5 (paper,
-  Virtual KITTI to 70 m with heavy occlusion: 39.9). Curtains cannot add much where little is missing.
-- **Curtains do go where the detector is uncertain**: DP curtains reach 36 % of the cars against 13 % for a
-  fixed 15 m curtain and 18 % for random ones, so planning and simulation work as intended. But the entropy
-  peaks at anchor centres, i.e. the middle of a car, where the visible surface is not; with the 3 m baseline
-  the sheet is only a few centimetres thick at 10 m, so a curtain through a car's centre returns one thin
-  column on its visible side, and most returns land on the ground and walls. At this training budget
-  (1000 steps of batch 2) the detector treats the extra returns as clutter: the best "baseline" is fixed_45,
-  a curtain beyond the detector's 40 m range, i.e. no curtain at all, and AP falls slightly with each curtain.
-- **When the first look does miss cars, entropy does not point at them.** The two investigations take away
-  what the single beam sees. With a 4x coarser beam the curtain model holds its AP as curtains are added
-  while a single-beam-only model falls when curtain returns appear (it never saw them), but no curtain gain
-  appears. With lower cars (1.2-1.6 m) 31 % of the cars in range have no single-beam point at all, and the
-  curtain model stays at 64.5-64.7 3D AP@0.5 for 0..3 curtains: the DP's curtains reach only 11 % of those
-  unseen cars, fewer than random (18 %) or greedy (21 %) curtains. The detector is confidently negative
-  where it has no points, so the entropy there is low and the DP spends its curtain on the cars it already
-  sees. This is a property of entropy-guided placement with a first look that returns nothing on an object,
-  not a bug; the paper's Virtual KITTI cars are mostly partially seen (a few beam points at long range),
-  which is where uncertainty is high.
-- **Not the training budget either**: with 1.5x the steps both models get better (3D AP@0.5 at 0 curtains:
-  curtain model 85.6 -> 93.7, single-beam-only model 84.8 -> 96.3), but curtains still add nothing
-  (93.7 / 93.5 / 93.6 / 93.6 after 0..3) and the single-beam-only model stays ahead.
-- **Why the sweep stops changing after ~3 curtains**: the returns do not change the detector's confidences at
-  the places they reach, so the entropy map, and with it the next DP curtain, repeats; repeating a curtain
-  adds the same points (the voxel mean is unchanged), so AP stays constant.
-- **Offline vs online**: the offline model's curtains come from the initial weights, whose entropy map is flat
-  (every anchor at the prior), so its curtains are essentially arbitrary; since curtains barely matter here,
-  the collapse the paper reports (≈1 % mAP) does not appear.
-- **Noise costs more than in the paper** because our preset (the authors had none) is harsh for a detector
-  that already treats curtain returns as clutter: 10 % spurious returns are spread over whole illuminated
-  columns, far from any surface, and the model never saw noise in training (`synthetic_noise10` trains with
-  it; not run here).
-- **Bugs ruled out by tests**: GT against itself gives 100 AP through the same conversion code; the simulator
-  is tested against analytic walls, planes and boxes; the DP against brute force; online generation is tested
-  to use the current weights; frames are shared by the LiDAR and the curtain (the figures show returns on the
-  cars). The whole study re-runs bit for bit from a fresh clone (section "Re-run"), with one torch thread per
-  job as here; another thread count changes float reduction order and so the numbers, within the seed
-  spread (the main job at the default thread count, seed 0, 1500 steps: 94.2 3D AP@0.5 at 0 curtains against
-  92.5 for `long_dp3_s0`).
-- **What would test the claims properly**: the paper's scale (70.4 m range, full resolution, ~15k steps of
-  batch 6 on a GPU: `+experiment=vkitti_3curtains`), where far cars are partially seen; here that is out of
-  reach of a 2-core CPU.
-"""
+    name: str
+    family: str
+    seed: int
+    script: str
+    args: tuple[str, ...]      # flags, then Hydra overrides
+    composes: tuple[str, ...]  # the Hydra overrides the run composes (tests compose them)
+    config: str                # the config it composes: train | evaluate
+    output: str                # relative to the runs folder: the file whose existence (with the record) means done
+    needs: tuple[str, ...] = ()
+    stdout: bool = False       # a script's printout, kept as <name>.txt
+
+    def argv(self, python: str = "python") -> list[str]:
+        return [python, *(() if self.script.endswith(".py") else ("-m",)), self.script, *self.args]
 
 
-def jobs(seeds: list[int], steps: int) -> dict[str, list[str]]:
-    """Run name -> overrides of ``python -m lc_active.train``."""
-    common = [f"trainer.max_steps={steps}"]
-    out = {f"dp3_s{s}": ["+experiment=synthetic_3curtains", f"seed={s}", *common] for s in seeds}
-    out["dp1_s0"] = ["+experiment=synthetic_3curtains", "max_curtains=1", "eval_curtains=1", "task_name=synthetic_dp1", *common]
-    out.update({f"{b}_s0": [f"+experiment=synthetic_{b}", *common] for b in BASELINES})
-    out["sb_only_s0"] = ["+experiment=synthetic_sb_only", *common]
-    out["offline_s0"] = ["+experiment=synthetic_offline", *common]
-    # investigations: what the single beam misses is what curtains can add. (a) a 4x coarser single beam
-    # (1.6 deg); (b) lower cars: 1.2-1.6 m instead of 1.38-1.75 m, so that the cars below the beam (1.35 m
-    # above the ground) return no single-beam point at all
-    for name, extra in (("sparse", ["lidar.azimuth_resolution_deg=1.6"]), ("lowcars", LOW_CARS)):
-        out[f"{name}_dp3_s0"] = ["+experiment=synthetic_3curtains", "eval_curtains=3", *extra, *common]
-        out[f"{name}_sb_only_s0"] = ["+experiment=synthetic_sb_only", "eval_curtains=3", *extra, *common]
-    # (c) the training budget: 1.5x the steps (the main job's default), two seeds for the curtain model
-    longer = [f"trainer.max_steps={round(1.5 * steps)}"]
-    out.update({f"long_dp3_s{s}": ["+experiment=synthetic_3curtains", f"seed={s}", *longer] for s in seeds})
-    out["long_sb_only_s0"] = ["+experiment=synthetic_sb_only", *longer]
-    return out
+def plan(runs: Path, main_seeds: list[int], seeds: list[int], steps: int) -> dict[str, Job]:
+    """Every run of the study, in order. ``runs`` as the commands name it (relative to the repository root, where
+    they run); the visibility runs carry their seed's calibration if ``calib_dp3_s<seed>`` has written it."""
+    jobs: list[Job] = []
+    for family, overrides in TRAIN.items():
+        for s in main_seeds if family == "dp3" else seeds[:1] if family in ONE_SEED else seeds:
+            name = f"{family}_s{s}"
+            o = (*overrides, f"seed={s}", f"trainer.max_steps={steps}")
+            jobs.append(Job(name, family, s, "lc_active.train", (*o, f"hydra.run.dir={runs / name}"), o, "train", f"{name}/sweep_test.csv"))
+    for s in main_seeds:
+        run, calib = f"dp3_s{s}", f"calib_dp3_s{s}"
+        ckpt = str(runs / run / "checkpoints" / "last.ckpt")
+        cal = calibration(runs, calib)
+
+        def evaluate(family: str, overrides: list[str], output: str, needs: tuple[str, ...] = (run,)) -> Job:
+            name = f"eval_dp3_s{s}_{family}"
+            o = (*overrides, f"ckpt_path={ckpt}", "eval_curtains=3")
+            return Job(name, f"eval_{family}", s, "lc_active.evaluate", (*o, f"hydra.run.dir={runs / name}"), o, "evaluate",
+                       f"{name}/{output}", needs)
+
+        def diagnostics(family: str, experiment: str, overrides: list[str], needs: tuple[str, ...]) -> Job:
+            # the overrides before --planners, which takes every word after it
+            args = ("--ckpt", ckpt, "--experiment", experiment, "--frames", "200", *overrides, "--planners", "dp")
+            name = f"diag_dp3_s{s}_{family}"
+            return Job(name, f"diag_{family}", s, "benchmarks/curtain_diagnostics.py", args,
+                       (f"+experiment={experiment}", *overrides), "train", f"{name}.txt", needs, stdout=True)
+
+        timing = [] if s == main_seeds[0] else ["~callbacks.timing", "~callbacks.figures"]  # timing once
+        jobs += [
+            evaluate("oracle", [MAIN, "planner=oracle", "callbacks=default"], "sweep_test.csv"),
+            evaluate("noise", [MAIN, "callbacks=full", *timing], "noise10_test.csv"),
+            Job(calib, "calib", s, "benchmarks/calibration.py",
+                ("--ckpt", ckpt, "--frames", "50", "--write", str(runs / f"{calib}.calibration.json"), MAIN), (MAIN,), "train",
+                f"{calib}.calibration.json", (run,), stdout=True),
+            evaluate("visibility", ["+experiment=synthetic_visibility_calibrated", *cal, "callbacks=default"], "sweep_test.csv",
+                     (run, calib)),
+            diagnostics("entropy", "synthetic_3curtains", [], (run,)),
+            diagnostics("visibility", "synthetic_visibility_calibrated", cal, (run, calib)),
+        ]
+    return {j.name: j for j in jobs}
 
 
+def calibration(runs: Path, calib: str) -> list[str]:
+    """The overrides of ``calib``'s fit, or placeholders naming the file that will hold them."""
+    path = ROOT / runs / f"{calib}.calibration.json"
+    if path.exists():
+        fit = json.loads(path.read_text())
+        return [f"calibration.scale={fit['scale']}", f"calibration.bias={fit['bias']}"]
+    return [f"calibration.scale=SCALE_FROM_{calib}", f"calibration.bias=BIAS_FROM_{calib}"]
+
+
+# ----------------------------------------------------------------------------------------------- running
 def prepare_data(plan: dict[str, list[str]]) -> None:
     """Generate every dataset the runs read, once: parallel jobs would race to generate the same folder."""
     from hydra import compose, initialize_config_dir
@@ -131,227 +171,547 @@ def job_env() -> dict[str, str]:
     return {**os.environ, "OMP_NUM_THREADS": "1", "WANDB_MODE": "disabled"}
 
 
-def run(name: str, cmd: list[str], out: Path, log: Path) -> float:
-    if (out / "sweep_test.csv").exists() or (out / "timing.csv").exists():
-        return 0.0
-    out.mkdir(parents=True, exist_ok=True)
+def git(*args: str) -> str:
+    return subprocess.run(["git", *args], capture_output=True, text=True, cwd=ROOT).stdout.strip()
+
+
+def done(job: Job, runs: Path) -> bool:
+    return (ROOT / runs / job.output).exists() and (ROOT / runs / f"{job.name}.run.json").exists()
+
+
+def run_job(job: Job, runs: Path) -> float:
+    """Run ``job`` (stdout and stderr to ``<name>.log``, a script's stdout to ``<name>.txt``); on success write
+    its record ``<name>.run.json``. Returns its wall time (s)."""
+    folder = ROOT / runs
+    folder.mkdir(parents=True, exist_ok=True)
+    cmd = job.argv(sys.executable)
+    commit, changed = git("rev-parse", "HEAD"), bool(git("status", "--porcelain", "src", "conf", *SCRIPTS))
     start = time.time()
-    with open(log, "w") as f:
-        f.write(" ".join(cmd) + "\n")
-        f.flush()
-        proc = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT, env=job_env(), cwd=ROOT)
+    with open(folder / f"{job.name}.log", "w") as log, (open(folder / f"{job.name}.txt", "w") if job.stdout else nullcontext(log)) as out:
+        log.write(shlex.join(job.argv()) + f"\n# code: commit {commit}{' + uncommitted changes' if changed else ''}\n")
+        log.flush()
+        proc = subprocess.run(cmd, stdout=out, stderr=log, env=job_env(), cwd=ROOT)
     if proc.returncode != 0:
-        raise RuntimeError(f"{name} failed (exit {proc.returncode}); see {log}")
-    print(f"finished {name} in {time.time() - start:.0f} s", flush=True)
-    return time.time() - start
+        raise RuntimeError(f"{job.name} failed (exit {proc.returncode}); see {runs / (job.name + '.log')}")
+    wall = time.time() - start
+    record = {"wall_s": round(wall, 1), "commit": commit, "uncommitted_changes": changed, "host": platform.node(),
+              "cpus": os.cpu_count(), "torch": version("torch"), "python": platform.python_version()}
+    (folder / f"{job.name}.run.json").write_text(json.dumps(record, indent=1) + "\n")
+    print(f"done in {wall / 60:.1f} min: {job.name}", flush=True)
+    return wall
 
 
+
+def depth(job: Job, jobs: dict[str, Job]) -> int:
+    """0 for a training, 1 for what reads its checkpoint, 2 for what also reads a calibration."""
+    return max((1 + depth(jobs[n], jobs) for n in job.needs), default=0)
+
+
+def execute(selected: set[str], runs: Path, make_plan, n_jobs: int) -> list[str]:
+    """Run the selected jobs that are not done, in waves (trainings, then what reads them); returns the failures."""
+    jobs = make_plan()
+    prepare_data({" ".join(j.composes): list(j.composes) for n in selected if not done(j := jobs[n], runs)})
+    failures = []
+    for wave in range(3):
+        jobs = make_plan()  # a calibration of the previous wave is now known
+        todo = [j for j in jobs.values() if j.name in selected and depth(j, jobs) == wave and not done(j, runs)]
+        ready = []
+        for j in todo:
+            missing = [n for n in j.needs if not done(jobs[n], runs)]
+            if missing:
+                print(f"skipped {j.name}: needs {', '.join(missing)}", flush=True)
+            else:
+                ready.append(j)
+        with ThreadPoolExecutor(n_jobs) as pool:
+            futures = [(j, pool.submit(run_job, j, runs)) for j in ready]
+            for j, f in futures:
+                try:
+                    f.result()
+                except RuntimeError as e:
+                    print(e, flush=True)
+                    failures.append(j.name)
+    return failures
+
+
+# ----------------------------------------------------------------------------------------------- statistics
 def read_sweep(path: Path) -> list[dict[str, float]]:
     with open(path) as f:
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
-def mean_std(values: list[float]) -> tuple[float, float]:
+def mean_std(values: list[float]) -> tuple[float, float | None]:
+    """Mean and sample standard deviation (``None`` for a single value: unknown)."""
     m = sum(values) / len(values)
-    return m, (math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else 0.0)
+    return m, (math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else None)
 
 
 def fmt(values: list[float]) -> str:
+    """``62.5 ± 1.2`` over seeds, ``62.5`` for one seed, ``–`` for none."""
+    if not values:
+        return "–"
     m, s = mean_std(values)
-    return f"{m:.1f} ± {s:.1f}" if len(values) > 1 else f"{m:.1f}"
+    return f"{m:.1f}" if s is None else f"{m:.1f} ± {s:.1f}"
 
 
-def compare(runs: Path, reference: Path, spread: float) -> list[str]:
-    """Report lines: per run found in both, the largest |difference| over k of test AP against ``reference``."""
-    keys = ("3d/moderate/iou0.5/R11", "bev/moderate/iou0.5/R11", "3d/moderate/iou0.7/R11")
-    rows = []
-    for path in sorted(runs.glob("*/sweep_test.csv")):
-        old = reference / path.parent.name / "sweep_test.csv"
-        if old.exists():
-            new_s, old_s = read_sweep(path), read_sweep(old)
-            rows.append((path.parent.name, [max(abs(a[c] - b[c]) for a, b in zip(new_s, old_s)) for c in keys]))
-    if not rows:
-        return []
-    worst = max(d[0] for _, d in rows)
-    lines = [f"## Re-run against `{reference}`", "",
-             f"This study's runs against the same runs in `{reference}`: the largest change of 3D AP@0.5 "
-             f"over all runs and curtain counts is {worst:.1f} points, against a seed-to-seed spread of {spread:.1f} "
-             f"({'within' if worst <= spread else 'NOT within'} the spread).", "",
-             "| run | max abs. change 3D@0.5 | BEV@0.5 | 3D@0.7 |", "|---|---|---|---|"]
-    lines += [f"| {name} | " + " | ".join(f"{d:.2f}" for d in diffs) + " |" for name, diffs in rows]
-    return lines + [""]
+@dataclass(frozen=True)
+class Diff:
+    """``mean(a) - mean(b)`` and the larger of the two stds over seeds (``None`` if neither has two seeds)."""
+
+    delta: float
+    spread: float | None
+    provisional: bool  # a side has a single seed: its std, and so the larger std, is unknown
+
+    @property
+    def real(self) -> bool:
+        """Exceeds twice the larger std (with no spread known: any difference, provisionally)."""
+        return abs(self.delta) > 2 * self.spread if self.spread is not None else self.delta != 0
+
+    @property
+    def gain(self) -> bool:
+        return self.real and self.delta > 0
+
+    @property
+    def loss(self) -> bool:
+        return self.real and self.delta < 0
+
+    def __str__(self) -> str:
+        if self.spread is None:
+            return f"{self.delta:+.1f} (one seed each: spread unknown, provisional)"
+        bound = "≥ " if self.provisional else "= "
+        margin = abs(self.delta) - 2 * self.spread
+        verdict = f"real by {margin:.1f}" if self.real else f"not real, {-margin:.1f} short"
+        note = "; one side has one seed: provisional" if self.provisional else ""
+        return f"{self.delta:+.1f} (2 × larger std {bound}{2 * self.spread:.1f}: {verdict}{note})"
 
 
-def report(out: Path, seeds: list[int], commands: dict[str, str], wall: float, invocation: str, reference: Path | None = None) -> str:
-    import torch
+def diff(a: list[float], b: list[float]) -> Diff:
+    stds = [s for s in (mean_std(a)[1], mean_std(b)[1]) if s is not None]
+    return Diff(mean_std(a)[0] - mean_std(b)[0], max(stds) if stds else None, min(len(a), len(b)) < 2)
 
+
+def oracle_fraction(dp_gain: float, oracle_gain: float) -> float | None:
+    """The share of the oracle's gain that the DP's gain recovers; ``None`` if the oracle gains nothing."""
+    return dp_gain / oracle_gain if oracle_gain > 0 else None
+
+
+# ----------------------------------------------------------------------------------------------- results
+Group = dict[int, list[dict[str, float]]]  # seed -> sweep rows (k = 0..K)
+
+
+def record(runs: Path, name: str) -> dict | None:
+    path = ROOT / runs / f"{name}.run.json"
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def groups(jobs: dict[str, Job], runs: Path) -> dict[str, Group]:
+    """Family -> seed -> sweep rows, for every finished run whose output is a sweep table."""
+    out: dict[str, Group] = {}
+    for j in jobs.values():
+        out.setdefault(j.family, {})
+        if j.output.endswith(".csv") and done(j, runs):
+            out[j.family][j.seed] = read_sweep(ROOT / runs / j.output)
+    return out
+
+
+def at(group: Group, k: int, key: str) -> list[float]:
+    """The values of ``key`` after ``k`` curtains over the seeds of ``group`` that have that many."""
+    return [rows[k][key] for rows in group.values() if len(rows) > k]
+
+
+def missed_reached(path: Path) -> tuple[int, int] | None:
+    """``(reached, missed)`` of the DP row of a ``curtain_diagnostics.py`` printout: the cars without a single-beam
+    point that a curtain reaches, of all such cars."""
+    for line in path.read_text().splitlines():
+        parts = line.split()
+        if parts and parts[0] == "dp" and "/" in parts[-1]:
+            reached, missed = parts[-1].split("/")
+            return int(reached), int(missed)
+    return None
+
+
+def diagnostics(jobs: dict[str, Job], runs: Path, family: str) -> dict[int, tuple[int, int]]:
+    found = {j.seed: missed_reached(ROOT / runs / j.output) for j in jobs.values() if j.family == family and done(j, runs)}
+    return {s: r for s, r in found.items() if r is not None}
+
+
+def timing_rows(jobs: dict[str, Job], runs: Path) -> list[dict[str, str]]:
+    """The DP rows of the timing study (in the first main seed's noise evaluation), if it ran."""
+    for j in jobs.values():
+        path = ROOT / runs / j.name / "timing.csv"
+        if j.family == "eval_noise" and done(j, runs) and path.exists():
+            with open(path) as f:
+                return [r for r in csv.DictReader(f) if r["planner"] == "dp"]
+    return []
+
+
+def label(key: str) -> str:
+    """``3d/moderate/iou0.5/R11`` -> ``3D AP@0.5 (moderate, R11)``."""
+    metric, difficulty, iou, ap = key.split("/")
+    return f"{metric.upper()} AP@{iou[3:]} ({difficulty}, {ap})"
+
+
+@dataclass(frozen=True)
+class Verdict:
+    title: str
+    ok: bool | None  # None: not run yet
+    numbers: str = ""
+    provisional: bool = False
+
+    def word(self, yes: str = "holds", no: str = "does NOT hold") -> str:
+        if self.ok is None:
+            return "not run yet"
+        return (yes if self.ok else no) + (" (provisional: a side has one seed)" if self.provisional else "")
+
+
+def series(group: Group, ks, key: str) -> str:
+    return " / ".join(fmt(at(group, k, key)) for k in ks)
+
+
+def claim_planners(g: dict[str, Group], key: str, title: str) -> Verdict:
+    dp = at(g["dp1"], 1, key)
+    run = [b for b in BASELINES if at(g[b], 1, key)]
+    if not dp or not run:
+        return Verdict(title, None, f"{len(run)} of {len(BASELINES)} baselines run, DP (dp1) {'run' if dp else 'not run yet'}")
+    diffs = {b: diff(dp, at(g[b], 1, key)) for b in run}
+    numbers = f"{label(key)} after one curtain: DP {fmt(dp)}; DP − each baseline: " + "; ".join(
+        f"{b} ({fmt(at(g[b], 1, key))}) {diffs[b]}" for b in run)
+    if len(run) < len(BASELINES):
+        return Verdict(title, None, numbers + f"; only {len(run)} of {len(BASELINES)} baselines run")
+    return Verdict(title, all(d.gain for d in diffs.values()), numbers, any(d.provisional for d in diffs.values()))
+
+
+def claim_below(g: dict[str, Group], family: str, key: str, title: str, half: bool = False) -> Verdict:
+    """The main model above ``family`` after 3 curtains by a real margin (``half``: and ``family`` below half of it)."""
+    ours, theirs = at(g["dp3"], 3, key), at(g[family], 3, key)
+    if not ours or not theirs:
+        return Verdict(title, None)
+    d = diff(ours, theirs)
+    ok = d.gain and (not half or mean_std(theirs)[0] < 0.5 * mean_std(ours)[0])
+    return Verdict(title, ok, f"{label(key)} after 3 curtains: main model {fmt(ours)}, {family} {fmt(theirs)}; main − {family} {d}"
+                   + (" (collapse = a real drop to below half the main model's AP)" if half else ""), d.provisional)
+
+
+def claim_noise(main: Group, noisy: Group, key: str, title: str) -> Verdict:
+    clean, n = at(main, 3, key), at(noisy, 3, key)
+    if not clean or not n:
+        return Verdict(title, None)
+    d = diff(clean, n)
+    return Verdict(title, d.delta < NOISE_COST, f"{label(key)} after 3 curtains: clean {fmt(clean)}, noisy {fmt(n)}; drop {d} "
+                   f"(little = under {NOISE_COST:.0f} points; margin {NOISE_COST - d.delta:+.1f})", d.provisional)
+
+
+def claims(g: dict[str, Group], timing: list[dict[str, str]], key: str) -> list[Verdict]:
+    """The paper's seven claims, judged on ``key``."""
+    main, out = g["dp3"], []
+    t1 = "1. one curtain improves markedly over the single beam; each further curtain helps (k ≤ 3)"
+    if len(at(main, 3, key)):
+        d01, d13 = diff(at(main, 1, key), at(main, 0, key)), diff(at(main, 3, key), at(main, 1, key))
+        d12, d23 = diff(at(main, 2, key), at(main, 1, key)), diff(at(main, 3, key), at(main, 2, key))
+        out.append(Verdict(t1, d01.gain and d13.gain and not d12.loss and not d23.loss,
+                           f"{label(key)} after 0 / 1 / 2 / 3 curtains: {series(main, range(4), key)} (paper, VKITTI R11: "
+                           f"{' / '.join(map(str, PAPER_VKITTI_3D05))}); 0→1 {d01}; 1→3 {d13}; 1→2 {d12}; 2→3 {d23} "
+                           "(holds = 0→1 and 1→3 real gains, no step a real loss)", d01.provisional))
+    else:
+        out.append(Verdict(t1, None))
+    t2 = "2. the 3-curtain model keeps improving up to 10 curtains"
+    if at(main, 10, key):
+        d = diff(at(main, 10, key), at(main, 3, key))
+        out.append(Verdict(t2, d.gain, f"{label(key)} after 3 / 10 curtains: {series(main, (3, 10), key)}; 3→10 {d}", d.provisional))
+    else:
+        out.append(Verdict(t2, None))
+    out.append(claim_planners(g, key, "3. DP placement beats every baseline (each trained and tested with its planner, one curtain)"))
+    out.append(claim_below(g, "sb_only", key, "4. a single-beam-only model stays below the curtain model"))
+    out.append(claim_below(g, "offline", key, "5. offline (frozen-weights) curtain generation collapses", half=True))
+    out.append(claim_noise(main, g["eval_noise"], key, "6a. 10 % noise costs little (main model evaluated under noise)"))
+    out.append(claim_noise(main, g["noise10_trained"], key, "6b. 10 % noise costs little (a model trained and tested under noise)"))
+    t7 = "7. time grows linearly with the number of curtains"
+    if len(timing) > 2:
+        total = [float(r["total_s"]) for r in timing]
+        inc = [b - a for a, b in zip(total, total[1:])]
+        out.append(Verdict(t7, max(inc) < 1.5 * min(inc) + 1e-3, "seconds per frame (batch 1, 40 test frames, one run; ± 95 % "
+                           "CI) after 0..3 curtains: " + " / ".join(f"{float(r['total_s']):.3f} ± {float(r['ci95_s']):.3f}" for r in timing)
+                           + "; per added curtain " + " / ".join(f"{i:.3f}" for i in inc) + " (linear = largest step < 1.5 × smallest)"))
+    else:
+        out.append(Verdict(t7, None))
+    return out
+
+
+def targets(g: dict[str, Group], key: str) -> list[Verdict]:
+    """The issue's targets, judged on ``key``."""
+    main, out = g["dp3"], []
+    t1 = "after one DP curtain, at least 10 points above 0 curtains (paper: +18.1)"
+    if at(main, 1, key):
+        d = diff(at(main, 1, key), at(main, 0, key))
+        out.append(Verdict(t1, d.delta >= 10, f"{series(main, (0, 1), key)}: 0→1 {d}; margin {d.delta - 10:+.1f}", d.provisional))
+    else:
+        out.append(Verdict(t1, None))
+    t2 = "3 curtains above 1 (by more than twice the larger std)"
+    if at(main, 3, key):
+        d = diff(at(main, 3, key), at(main, 1, key))
+        out.append(Verdict(t2, d.gain, f"{series(main, (1, 3), key)}: 1→3 {d}", d.provisional))
+    else:
+        out.append(Verdict(t2, None))
+    out.append(claim_planners(g, key, "DP above every baseline by more than twice the larger std"))
+    out.append(claim_below(g, "sb_only", key, "the single-beam-only model below the 3-curtain model after 3 curtains"))
+    dp_gain = diff(at(main, 1, key), at(main, 0, key)).delta if at(main, 1, key) else None
+    for family, what in (("eval_oracle", "oracle curtains on the same (DP-trained) models"),
+                         ("oracle3", "the oracle-trained model with oracle curtains")):
+        title = f"DP gain ≥ half the oracle's one-curtain gain, against {what}"
+        oracle = g[family]
+        if dp_gain is None or not at(oracle, 1, key):
+            out.append(Verdict(title, None))
+            continue
+        d = diff(at(oracle, 1, key), at(oracle, 0, key))
+        frac = oracle_fraction(dp_gain, d.delta)
+        per_seed = [oracle_fraction(main[s][1][key] - main[s][0][key], oracle[s][1][key] - oracle[s][0][key])
+                    for s in oracle if family == "eval_oracle" and s in main]
+        seeds = ("; per seed " + ", ".join("undefined" if f is None else f"{f:.0%}" for f in per_seed)) if len(per_seed) > 1 else ""
+        numbers = (f"DP gain {dp_gain:+.1f} (main model, 0→1 DP curtain), oracle gain {d}: "
+                   + (f"DP recovers {frac:.0%} of the oracle gain after one curtain{seeds}" if frac is not None
+                      else "the oracle gains nothing, so there is no gain to recover (undefined: NOT met)"))
+        out.append(Verdict(title, frac is not None and frac >= 0.5, numbers, d.provisional))
+    return out
+
+
+# ----------------------------------------------------------------------------------------------- report
+def md_table(header: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header), *("| " + " | ".join(r) + " |" for r in rows), ""]
+
+
+def sweep_facts(runs: Path) -> tuple[str, str | None, set[int]]:
+    """Test frames and counted GT (as the sweep tables state them), and the training steps of the weights."""
+    frames, counted, steps = "?", None, set()
+    for path in sorted((ROOT / runs).glob("*/sweep_test.md")):
+        text = path.read_text()
+        title = text.splitlines()[0]
+        if "(test, " in title:
+            frames = title.split("(test, ")[-1].split(" frames")[0]
+        steps |= {int(m) for m in re.findall(r"step (\d+)", title)}
+        counted = counted or next((line for line in text.splitlines() if line.startswith("counted GT")), None)
+    return frames, counted, steps
+
+
+def header(jobs: dict[str, Job], runs: Path, steps: int, command: str) -> list[str]:
+    records = {n: r for n in jobs if (r := record(runs, n)) is not None and done(jobs[n], runs)}
+    frames, counted, trained = sweep_facts(runs)
+    lines = [f"Written by `{command}` (by any part of it, or with `--report-only`) from the finished runs in `{runs}`: "
+             f"{len(records)} of {len(jobs)} done (section \"Runs\").", ""]
+    if records:
+        commits: dict[str, list[str]] = {}
+        for n, r in records.items():
+            commits.setdefault(r["commit"][:10] + (" + uncommitted changes" if r["uncommitted_changes"] else ""), []).append(n)
+        hosts = sorted({f"{r['host']} ({r['cpus']} CPU cores)" for r in records.values()})
+        torch = sorted({r["torch"] for r in records.values()})
+        compute = sum(r["wall_s"] for r in records.values())
+        code = (f"all at commit {next(iter(commits))}: one consistent set of runs" if len(commits) == 1 else
+                "NOT one consistent set of runs: " + "; ".join(f"commit {c}: {', '.join(ns)}" for c, ns in commits.items()))
+        lines += [f"Runs on {', '.join(hosts)}, torch {', '.join(torch)}, one torch thread per job; code {code}. "
+                  f"Compute so far {compute / 3600:.1f} h (sum of the runs' wall times; two jobs at a time).", ""]
+    else:
+        lines += [f"No run has finished yet (this machine: {platform.node()}, {os.cpu_count()} CPU cores, torch {version('torch')}).", ""]
+    budget = f"{steps} training steps of batch 2" if trained <= {steps} else f"NOT one budget: the weights are at steps {sorted(trained)}"
+    lines += ["Measurement (as `results/regime.md`): KITTI Car, **moderate**, difficulty judged at native resolution (1242×375), "
+              "detector range 70.4 m × ±40 m, the original simulator's curtain band, 11-point AP (R11) with R40 beside it; "
+              "the held-out test world of the default synthetic data ("
+              + (f"{frames} frames{'; ' + counted if counted else ''}" if counted else "its frames and counted cars are "
+                 "stated here once a run has finished") + "); "
+              f"{budget} per model. AP in %, mean ± std over seeds (sample std; a single value: one seed). "
+              "**A difference is real only when it exceeds twice the larger std** of the two sides; with one seed the "
+              "spread is unknown and a verdict is provisional.", ""]
+    return lines
+
+
+def k_table(sides: list[tuple[str, Group]], ks, keys=(KEY, KEY40)) -> list[str]:
+    """Rows k, one column per (side, key); "Not run yet." while no side has a run."""
+    if not any(group for _, group in sides):
+        return ["Not run yet.", ""]
+    head = ["curtains", *(f"{name} {c}".strip() for name, _ in sides for c, key in COLUMNS if key in keys)]
+    rows = [[str(k), *(fmt(at(group, k, key)) for _, group in sides for c, key in COLUMNS if key in keys)] for k in ks]
+    seeds = "; ".join(f"{name + ': ' if name else ''}{len(group) or 'not run yet'}" for name, group in sides)
+    return [f"Seeds: {seeds}.", "", *md_table(head, rows)]
+
+
+def plot(main: Group, path: Path) -> None:
     from lc_active.viz.bev import plt, save
 
-    runs = out / "runs"
-    main = [read_sweep(runs / f"dp3_s{s}" / "sweep_test.csv") for s in seeds if (runs / f"dp3_s{s}" / "sweep_test.csv").exists()]
-    lines = ["# lc_active: the paper's claims at CPU scale (synthetic data)", ""]
-    lines += [f"Generated by `{invocation}` "
-              f"on {platform.node() or 'this machine'} ({os.cpu_count()} CPU cores, {platform.processor() or platform.machine()}), "
-              f"python {platform.python_version()}, torch {torch.__version__}; study wall time {wall / 60:.0f} min.", ""]
-    lines += ["Data: the built-in synthetic streets (400 train / 50 val / 100 test frames, 621×188 px, seeds 0/1/2), "
-              "`second_cpu` detector (40 m × ±20 m range), half-resolution Virtual KITTI device. "
-              "AP: KITTI protocol, Car, moderate; R11 = the paper's 11-point AP. Values in %, mean ± std over seeds where several.", ""]
-    claims = []
+    K = min(len(rows) for rows in main.values())
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    for key, style in ((KEY, "o-"), (KEY40, "o--"), ("bev/moderate/iou0.5/R11", "s-"), ("bev/moderate/iou0.5/R40", "s--")):
+        ms = [mean_std(at(main, k, key)) for k in range(K)]
+        ax.errorbar(range(K), [m for m, _ in ms], yerr=[s or 0.0 for _, s in ms], fmt=style, ms=3, capsize=2, label=label(key))
+    ax.set_xlabel("number of light curtains (DP)")
+    ax.set_ylabel("AP (%)")
+    ax.set_title(f"main model, mean ± std over {len(main)} seed(s)", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    save(fig, path)
+
+
+def visibility_section(g: dict[str, Group], jobs: dict[str, Job], runs: Path) -> list[str]:
+    lines = ["## Visibility-aware utility (calibrated) against entropy (the paper's), DP planner, 3 curtains", "",
+             "Per main seed: Platt calibration fitted on the val split (`calib_dp3_s*`), then the same model's curtains "
+             "planned on the visibility utility of the calibrated map (`+experiment=synthetic_visibility_calibrated`); "
+             "entropy = the main model's own test sweep. Missed cars = GT cars in range without a single-beam point "
+             "(`benchmarks/curtain_diagnostics.py`, 200 test frames).", ""]
+    ent, vis = diagnostics(jobs, runs, "diag_entropy"), diagnostics(jobs, runs, "diag_visibility")
+
+    def pct(found: dict[int, tuple[int, int]]) -> list[float]:
+        return [100 * r / m for r, m in found.values() if m]
+
+    def cell(found: dict[int, tuple[int, int]]) -> str:
+        if not found:
+            return "not run yet"
+        return f"{fmt(pct(found))} % ({sum(r for r, _ in found.values())} / {sum(m for _, m in found.values())})"
+
+    rows = [["entropy", cell(ent), *(fmt(at(g["dp3"], k, KEY)) + f" ({fmt(at(g['dp3'], k, KEY40))})" for k in range(4))],
+            ["visibility, calibrated", cell(vis),
+             *(fmt(at(g["eval_visibility"], k, KEY)) + f" ({fmt(at(g['eval_visibility'], k, KEY40))})" for k in range(4))]]
+    lines += md_table(["utility", "missed cars reached", *(f"3D@0.5 R11 (R40), k = {k}" for k in range(4))], rows)
+    if ent and vis:
+        lines.append(f"- missed cars reached, visibility − entropy: {diff(pct(vis), pct(ent))} points")
+    for k in (1, 2, 3):
+        a, b = at(g["eval_visibility"], k, KEY), at(g["dp3"], k, KEY)
+        if a and b:
+            lines.append(f"- 3D AP@0.5 R11 after {k}, visibility − entropy: {diff(a, b)}; R40 {diff(at(g['eval_visibility'], k, KEY40), at(g['dp3'], k, KEY40))}")
+    return [*lines, ""]
+
+
+def runs_section(jobs: dict[str, Job], runs: Path, command: str) -> list[str]:
+    rows, remaining = [], []
+    for j in jobs.values():
+        r = record(runs, j.name) if done(j, runs) else None
+        if r:
+            rows.append([j.name, j.family, "done", f"{r['wall_s'] / 60:.1f}", r["commit"][:10]])
+        else:
+            rows.append([j.name, j.family, "not run yet", f"(est. {ESTIMATE_MIN[j.family]:g})", "–"])
+            remaining.append(j)
+    lines = [f"## Runs ({len(jobs) - len(remaining)} of {len(jobs)} done)", "",
+             "Wall time in minutes (estimates for runs not done, from `results/regime.md`'s timings); each run's command is "
+             "the first line of `runs/<name>.log`, its record `runs/<name>.run.json`.", ""]
+    lines += md_table(["run", "family", "status", "wall (min)", "commit"], rows)
+    if remaining:
+        est = sum(ESTIMATE_MIN[j.family] for j in remaining)
+        lines += [f"Remaining: {len(remaining)} runs, about {est / 60:.1f} h of compute ({est / 120:.1f} h with two jobs at a time). "
+                  f"`{command}` runs them all (resuming); one part: `--only NAME ...` "
+                  "(run names or families, e.g. `--only dp3`, `--only eval_oracle`). Their commands (SCALE/BIAS: what "
+                  "`calib_dp3_s*` writes to `runs/calib_dp3_s*.calibration.json`):", "", "```"]
+        lines += [shlex.join(j.argv()) + (f" > {runs / (j.name + '.txt')}" if j.stdout else "") for j in remaining]
+        lines += ["```", ""]
+    return lines
+
+
+def compare(g: dict[str, Group], jobs: dict[str, Job], runs: Path, reference: Path) -> list[str]:
+    """Per run finished in both studies: the largest |change| of 3D AP@0.5 R11 over k, against the main model's spread."""
+    ref = groups(jobs, reference)
+    rows = [(f"{fam}_s{s}", max(abs(a[KEY] - b[KEY]) for a, b in zip(rows, ref[fam][s])))
+            for fam, group in g.items() for s, rows in group.items() if s in ref.get(fam, {})]
+    stds = [s for k in range(4) if (s := mean_std(at(g["dp3"], k, KEY))[1] if at(g["dp3"], k, KEY) else None) is not None]
+    if not rows:
+        return [f"## Re-run against `{reference}`", "", "No run finished in both studies.", ""]
+    worst, spread = max(d for _, d in rows), max(stds) if stds else None
+    verdict = ("spread unknown" if spread is None else "within" if worst <= spread else "NOT within") + " the seed spread"
+    return [f"## Re-run against `{reference}`", "",
+            f"Largest change of 3D AP@0.5 R11 over the runs and curtain counts: {worst:.2f} points; the main model's largest std "
+            f"over seeds: {'?' if spread is None else f'{spread:.2f}'} ({verdict}).", "",
+            *md_table(["run", "largest change of 3D@0.5 R11"], [[n, f"{d:.2f}"] for n, d in rows])]
+
+
+def report(out: Path, jobs: dict[str, Job], runs: Path, steps: int, command: str, reference: Path | None = None) -> str:
+    g = groups(jobs, runs)
+    timing = timing_rows(jobs, runs)
+    main = g["dp3"]
+    lines = ["# The paper's claims in the new regime (synthetic data v2, seeds)", "", *header(jobs, runs, steps, command)]
+    lines += ["## Main model: AP versus number of DP curtains (trained with k ~ U{0..3})", ""]
     if main:
-        K = len(main[0])
-        lines += ["## AP versus number of curtains (DP planner, model trained with k ~ U{0..3})", ""]
-        cols = [*HEAD, "3d/moderate/iou0.5/R40", "bev/moderate/iou0.5/R40"]
-        lines += ["| curtains | " + " | ".join(cols) + " |", "|" + "---|" * (len(cols) + 1)]
-        for k in range(K):
-            lines.append(f"| {k} | " + " | ".join(fmt([m[k][c] for m in main]) for c in cols) + " |")
-        lines += ["", "![AP vs curtains](ap_vs_curtains.png)", ""]
-        fig, ax = plt.subplots(figsize=(5, 3.5))
-        for c, style in zip(HEAD, ("o-", "s-", "o--", "s--")):
-            ms = [mean_std([m[k][c] for m in main]) for k in range(K)]
-            ax.errorbar(range(K), [a for a, _ in ms], yerr=[b for _, b in ms], fmt=style, ms=3, capsize=2, label=c.replace("/moderate", ""))
-        ax.set_xlabel("number of light curtains")
-        ax.set_ylabel("AP (%)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-        save(fig, out / "ap_vs_curtains.png")
-        key = "3d/moderate/iou0.5/R11"
-        ap = [mean_std([m[k][key] for m in main])[0] for k in range(K)]
-        spread = max(mean_std([m[k][key] for m in main])[1] for k in range(K))
-        claims.append(("1. one curtain improves markedly over the single beam; each further curtain helps (k ≤ 3)",
-                       ap[1] > ap[0] + spread and ap[3] >= ap[1], f"3D AP@0.5 after 0/1/2/3 curtains: {ap[0]:.1f} / {ap[1]:.1f} / {ap[2]:.1f} / {ap[3]:.1f} (paper, VKITTI: {' / '.join(map(str, PAPER_VKITTI_3D05))})"))
-        claims.append(("2. the 3-curtain model keeps improving up to 10 curtains", ap[-1] >= ap[3],
-                       f"3D AP@0.5 after 3 / 10 curtains: {ap[3]:.1f} / {ap[-1]:.1f}"))
-        lines += [f"Seed-to-seed spread: the largest std of 3D AP@0.5 over the {len(main)} seeds is {spread:.1f} points.", ""]
+        K = min(len(rows) for rows in main.values())
+        lines += k_table([("", main)], range(K), [key for _, key in COLUMNS])
+        plot(main, out / "ap_vs_curtains.png")
+        lines += ["![AP vs curtains](ap_vs_curtains.png)", ""]
+    else:
+        lines += ["Not run yet (`dp3_s*`).", ""]
+    lines += ["## Planners (each trained and tested with its own planner and one curtain; paper Table 2)", ""]
     rows = []
-    for name in ("dp1", *BASELINES):
-        p = runs / f"{name}_s0" / "sweep_test.csv"
-        if p.exists():
-            rows.append((name, read_sweep(p)[-1]))
-    if rows:
-        lines += ["## Planners (each trained and evaluated with its own planner and one curtain; paper Table 2)", ""]
-        lines += ["| planner | " + " | ".join(HEAD) + " |", "|" + "---|" * (len(HEAD) + 1)]
-        for name, r in rows:
-            lines.append(f"| {name if name != 'dp1' else 'DP (ours)'} | " + " | ".join(f"{r[c]:.1f}" for c in HEAD) + " |")
-        lines.append("")
-        dp = dict(rows).get("dp1")
-        if dp is not None:
-            others = [(n, r) for n, r in rows if n != "dp1"]
-            best = max(others, key=lambda nr: nr[1]["3d/moderate/iou0.5/R11"]) if others else None
-            if best:
-                claims.append(("3. DP placement beats every baseline", dp["3d/moderate/iou0.5/R11"] > best[1]["3d/moderate/iou0.5/R11"],
-                               f"3D AP@0.5: DP {dp['3d/moderate/iou0.5/R11']:.1f}, best baseline {best[0]} {best[1]['3d/moderate/iou0.5/R11']:.1f}"))
-    for name, claim in (("sb_only", "4. a single-beam-only model stays well below the curtain model"),
-                        ("offline", "5. offline (frozen) curtain generation collapses")):
-        p = runs / f"{name}_s0" / "sweep_test.csv"
-        if p.exists() and main:
-            r = read_sweep(p)
-            ours = main[0][3]["3d/moderate/iou0.5/R11"]
-            theirs = r[3]["3d/moderate/iou0.5/R11"]
-            held = theirs < ours - 5 if name == "sb_only" else theirs < 0.5 * ours
-            claims.append((claim, held, f"3D AP@0.5 after 3 curtains: {name} {theirs:.1f} vs online DP model {ours:.1f}"))
-    noise = runs / "eval_dp3_s0" / "noise10_test.csv"
-    if noise.exists() and main:
-        n = read_sweep(noise)
-        clean = read_sweep(runs / "eval_dp3_s0" / "sweep_test.csv")
-        lines += ["## Noise (our 10 % preset: 10 % dropout, 10 % spurious returns, jitter 0.1 × sheet thickness)", ""]
-        lines += ["| curtains | clean 3D@0.5 | noisy 3D@0.5 | clean BEV@0.5 | noisy BEV@0.5 |", "|---|---|---|---|---|"]
-        for k in range(len(n)):
-            lines.append(f"| {k} | {clean[k]['3d/moderate/iou0.5/R11']:.1f} | {n[k]['3d/moderate/iou0.5/R11']:.1f} | {clean[k]['bev/moderate/iou0.5/R11']:.1f} | {n[k]['bev/moderate/iou0.5/R11']:.1f} |")
-        lines.append("")
-        d = clean[3]["3d/moderate/iou0.5/R11"] - n[3]["3d/moderate/iou0.5/R11"]
-        claims.append(("6. 10 % noise costs little", d < 5, f"3D AP@0.5 after 3 curtains drops by {d:.1f} points"))
-    timing = runs / "eval_dp3_s0" / "timing.md"
-    if timing.exists():
-        lines += ["## Timing (batch 1, this CPU)", "", timing.read_text(), "![speed vs accuracy](speed_accuracy.png)", ""]
-        rows_t = list(csv.DictReader(open(runs / "eval_dp3_s0" / "timing.csv")))
-        dp_t = [float(r["total_s"]) for r in rows_t if r["planner"] == "dp"]
-        if len(dp_t) > 2:
-            inc = [b - a for a, b in zip(dp_t, dp_t[1:])]
-            linear = max(inc) < 1.5 * min(inc) + 1e-3
-            claims.append(("7. time grows linearly with the number of curtains", linear,
-                           "seconds per frame after 0..3 curtains: " + " / ".join(f"{t:.3f}" for t in dp_t)))
-        sa = runs / "eval_dp3_s0" / "speed_accuracy.png"
-        if sa.exists():
-            (out / "speed_accuracy.png").write_bytes(sa.read_bytes())
-    lines += ["## Claims", ""]
-    for claim, held, numbers in claims:
-        lines.append(f"- **{claim}**: {'holds' if held else 'does NOT hold'} here. {numbers}.")
-    for tag, title in INVESTIGATIONS.items():
-        curtain_runs = [read_sweep(p) for p in sorted(runs.glob(f"{tag}_dp3_s*/sweep_test.csv"))]
-        sb = runs / f"{tag}_sb_only_s0" / "sweep_test.csv"
-        if not curtain_runs or not sb.exists():
+    for fam in ("dp1", *BASELINES):
+        group = g[fam]
+        name = "DP (ours, dp1)" if fam == "dp1" else fam
+        if not group:
+            rows.append([name, "0", "not run yet", *[""] * (len(COLUMNS) - 1)])
             continue
-        sb_s = read_sweep(sb)
-        seeds_note = f" (mean ± std over {len(curtain_runs)} seeds)" if len(curtain_runs) > 1 else ""
-        lines += ["", f"## Investigation: {title}", "",
-                  f"| curtains | 3-curtain model 3D@0.5{seeds_note} | single-beam-only model 3D@0.5 | 3-curtain model 3D@0.7 | single-beam-only model 3D@0.7 |",
-                  "|---|---|---|---|---|"]
-        for k in range(min(len(sb_s), *(len(r) for r in curtain_runs))):
-            lines.append(f"| {k} | {fmt([r[k]['3d/moderate/iou0.5/R11'] for r in curtain_runs])} | {sb_s[k]['3d/moderate/iou0.5/R11']:.1f} | "
-                         f"{fmt([r[k]['3d/moderate/iou0.7/R11'] for r in curtain_runs])} | {sb_s[k]['3d/moderate/iou0.7/R11']:.1f} |")
-    for name, detector in (("diagnostics", "dp3_s0, default data"), ("diagnostics_lowcars", "lowcars_dp3_s0, low-car data")):
-        diagnostics = out / f"curtain_{name}.txt"
-        if diagnostics.exists():
-            lines += ["", f"## Investigation: where the curtains land ({detector})", "",
-                      f"`{commands[name]}` (3 curtains per frame, 40 test frames):", "", "```", diagnostics.read_text().strip(), "```"]
-    lines += ["", INVESTIGATION]
-    if reference is not None and main:
-        lines += ["", *compare(runs, reference / "runs", spread)]
-    lines += ["", "## Commands", "", "```"] + [f"{n}: {c}" for n, c in commands.items()] + ["```", ""]
-    text = "\n".join(lines)
-    (out / "report.md").write_text(text)
-    return text
+        rows.append([name, str(len(group)), *(fmt(at(group, 1, key)) for _, key in COLUMNS)])
+    lines += md_table(["planner", "seeds", *(c for c, _ in COLUMNS)], rows)
+    sections = (("Single-beam-only model against the main model (DP curtains)", [("main", main), ("sb_only", g["sb_only"])]),
+                ("Offline (frozen initial weights) against online curtain generation", [("online", main), ("offline", g["offline"])]),
+                ("Noise (our 10 % preset: 10 % dropout, 10 % spurious returns, jitter 0.1 × sheet thickness)",
+                 [("clean", main), ("evaluated under noise", g["eval_noise"]), ("trained under noise", g["noise10_trained"])]),
+                ("Oracle curtains (ground truth) against DP curtains",
+                 [("main, DP", main), ("main, oracle", g["eval_oracle"]), ("oracle-trained, oracle", g["oracle3"])]))
+    for title, sides in sections:
+        lines += [f"## {title}", "", *k_table(sides, range(4))]
+    lines += visibility_section(g, jobs, runs)
+    timing_md = next((ROOT / runs / j.name / "timing.md" for j in jobs.values() if j.family == "eval_noise"
+                      and (ROOT / runs / j.name / "timing.md").exists() and done(j, runs)), None)
+    if timing_md:
+        lines += ["## Timing (batch 1, this CPU)", "", timing_md.read_text().strip(), ""]
+    r11, r40 = claims(g, timing, KEY), claims(g, timing, KEY40)
+    lines += ["## Claims (the paper's seven)", "", "Judged on 3D AP@0.5, moderate, R11 (the paper's metric); R40 below each.", ""]
+    for a, b in zip(r11, r40):
+        lines.append(f"- **{a.title}**: **{a.word()}**." + (f" {a.numbers}." if a.numbers else ""))
+        if b.numbers and b.ok is not None and not a.title.startswith("7."):
+            lines.append(f"  - R40: {b.word()}. {b.numbers}.")
+    t11, t40 = targets(g, KEY), targets(g, KEY40)
+    lines += ["", "## Targets (the issue's; 3D AP@0.5, moderate, R11, R40 below each)", ""]
+    for a, b in zip(t11, t40):
+        lines.append(f"- **{a.title}**: **{a.word('met', 'NOT met')}**." + (f" {a.numbers}." if a.numbers else ""))
+        if b.numbers and b.ok is not None:
+            lines.append(f"  - R40: {b.word('met', 'NOT met')}. {b.numbers}.")
+    judged = [(a, b) for a, b in zip(r11 + t11, r40 + t40) if a.ok is not None and b.ok is not None]
+    differ = [a.title for a, b in judged if a.ok != b.ok]
+    if judged:
+        lines += ["", f"R11 and R40 give the same verdict on {len(judged) - len(differ)} of the {len(judged)} claims and targets "
+                  "judged so far" + (f"; they differ on: {'; '.join(differ)}." if differ else ".")]
+    lines += ["", *runs_section(jobs, runs, command)]
+    if reference is not None:
+        lines += compare(g, jobs, runs, reference / "runs")
+    return "\n".join(lines) + "\n"
+
+
+def study_args(args: argparse.Namespace, out: Path) -> list[str]:
+    """The arguments that define the study (not the part, nor the parallelism), where they differ from the defaults."""
+    given = [("--out", [str(out)], out.resolve() != DEFAULT_OUT), ("--steps", [str(args.steps)], args.steps != STEPS),
+             ("--main-seeds", list(map(str, args.main_seeds)), args.main_seeds != MAIN_SEEDS),
+             ("--seeds", list(map(str, args.seeds)), args.seeds != SEEDS)]
+    return [word for flag, values, differs in given if differs for word in (flag, *values)]
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
-    parser.add_argument("--steps", type=int, default=1000)
-    parser.add_argument("--out", type=Path, default=ROOT / "results")
-    parser.add_argument("--only", nargs="*", help="run only these run names")
+    parser.add_argument("--steps", type=int, default=STEPS, help="training steps of every model (the main job's budget)")
+    parser.add_argument("--main-seeds", type=int, nargs="+", default=MAIN_SEEDS, help="seeds of the main model (dp3)")
+    parser.add_argument("--seeds", type=int, nargs="+", default=SEEDS, help="seeds of every other model (the first: one-seed runs)")
+    parser.add_argument("--only", nargs="+", help="only these runs (names or families)")
     parser.add_argument("--report-only", action="store_true")
-    parser.add_argument("--compare", type=Path, help="an earlier study's folder (e.g. results) to compare the runs against")
+    parser.add_argument("--compare", type=Path, help="an earlier study's --out folder to compare the finished runs with")
     args = parser.parse_args()
-    runs = args.out / "runs"
-    shown_out = args.out.relative_to(ROOT) if args.out.is_relative_to(ROOT) else args.out  # paths in the report, as typed
-    shown = shown_out / "runs"
-    plan = jobs(args.seeds, args.steps)
-    # shell-quoted, so that each line can be pasted as it stands
-    commands = {n: "python -m lc_active.train " + shlex.join([*o, f"hydra.run.dir={shown / n}"]) for n, o in plan.items()}
-    eval_cmd = ["python -m lc_active.evaluate", "+experiment=synthetic_3curtains", f"ckpt_path={shown / 'dp3_s0' / 'checkpoints' / 'last.ckpt'}",
-                "eval_curtains=3", f"hydra.run.dir={shown / 'eval_dp3_s0'}"]
-    commands["eval_dp3_s0"] = eval_cmd[0] + " " + shlex.join(eval_cmd[1:])
-    # curtain diagnostics: name -> (the run whose detector is used, extra overrides)
-    diagnostics = {"diagnostics": ("dp3_s0", []), "diagnostics_lowcars": ("lowcars_dp3_s0", LOW_CARS)}
-    diag_cmds = {name: ["benchmarks/curtain_diagnostics.py", "--ckpt", str(shown / run_name / "checkpoints" / "last.ckpt"), "--frames", "40", *extra]
-                 for name, (run_name, extra) in diagnostics.items()}
-    for name, cmd in diag_cmds.items():
-        commands[name] = shlex.join(["python", *cmd]) + f" > {shown_out}/curtain_{name}.txt"
-    start = time.time()
-    if not args.report_only:
-        selected = [n for n in plan if not args.only or n in args.only]
-        prepare_data({n: plan[n] for n in selected})
-        with ThreadPoolExecutor(args.jobs) as pool:
-            futures = [pool.submit(run, n, [sys.executable, "-m", "lc_active.train", *plan[n], f"hydra.run.dir={runs / n}"],
-                                   runs / n, runs / f"{n}.log") for n in selected]
-            for f in futures:
-                f.result()
-        if (not args.only or "eval_dp3_s0" in args.only) and (runs / "dp3_s0" / "checkpoints" / "last.ckpt").exists():
-            cmd = [sys.executable, "-m", "lc_active.evaluate", *eval_cmd[1:]]
-            run("eval_dp3_s0", cmd, runs / "eval_dp3_s0", runs / "eval_dp3_s0.log")
-        for name, cmd in diag_cmds.items():
-            if (not args.only or name in args.only) and (runs / diagnostics[name][0] / "checkpoints" / "last.ckpt").exists():
-                result = subprocess.run([sys.executable, *cmd], capture_output=True, text=True, env=job_env(), cwd=ROOT, check=True)
-                (args.out / f"curtain_{name}.txt").write_text(result.stdout)
-    wall_file = runs / "study_wall_time_s.txt"
-    if args.report_only and wall_file.exists():
-        wall = float(wall_file.read_text())
-    else:  # a part (--only) adds its time to the study's
-        wall = time.time() - start + (float(wall_file.read_text()) if args.only and wall_file.exists() else 0.0)
-        wall_file.write_text(f"{wall:.0f}\n")
-    invocation = " ".join(["python benchmarks/reproduce.py", *(a for a in sys.argv[1:] if a != "--report-only")])
-    print(report(args.out, args.seeds, commands, wall, invocation, args.compare))
+    out = args.out.resolve()
+    runs = (out / "runs").relative_to(ROOT) if out.is_relative_to(ROOT) else out / "runs"
+    make_plan = lambda: plan(runs, args.main_seeds, args.seeds, args.steps)  # noqa: E731
+    jobs = make_plan()
+    selected = {n for n, j in jobs.items() if not args.only or n in args.only or j.family in args.only}
+    unknown = set(args.only or ()) - set(jobs) - {j.family for j in jobs.values()}
+    if unknown:
+        parser.error(f"unknown runs or families {sorted(unknown)}; runs: {', '.join(jobs)}")
+    failures = [] if args.report_only else execute(selected, runs, make_plan, args.jobs)
+    command = shlex.join(["python", "benchmarks/reproduce.py", *study_args(args, runs.parent)])
+    out.mkdir(parents=True, exist_ok=True)
+    text = report(out, make_plan(), runs, args.steps, command, args.compare and args.compare.resolve())
+    (out / "report.md").write_text(text)
+    print(text)
+    print(f"Report: {out / 'report.md'}\nThe whole study (resumes where it stopped): {command}\n"
+          f"One part: {command} --only dp3_s0   (run names or families)\nThe report alone: {command} --report-only")
+    if failures:
+        sys.exit(f"failed: {', '.join(failures)}")
 
 
 if __name__ == "__main__":

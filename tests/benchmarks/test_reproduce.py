@@ -1,0 +1,196 @@
+"""benchmarks/reproduce.py, the paper-claims study: its statistics, its verdicts on a fake runs folder, its report
+before anything ran, and that every command it would run composes (a config typo fails here, not after an hour)."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+import reproduce as R  # noqa: E402
+
+# the header of a real sweep_test.csv (results/regime_v2/runs/eval_dp3_dp/sweep_test.csv)
+HEADER = ("curtains,3d/easy/iou0.5/R11,3d/easy/iou0.5/R40,3d/easy/iou0.7/R11,3d/easy/iou0.7/R40,3d/hard/iou0.5/R11,"
+          "3d/hard/iou0.5/R40,3d/hard/iou0.7/R11,3d/hard/iou0.7/R40,3d/moderate/iou0.5/R11,3d/moderate/iou0.5/R40,"
+          "3d/moderate/iou0.7/R11,3d/moderate/iou0.7/R40,aos/easy/iou0.7/R11,aos/easy/iou0.7/R40,aos/hard/iou0.7/R11,"
+          "aos/hard/iou0.7/R40,aos/moderate/iou0.7/R11,aos/moderate/iou0.7/R40,bbox/easy/iou0.7/R11,bbox/easy/iou0.7/R40,"
+          "bbox/hard/iou0.7/R11,bbox/hard/iou0.7/R40,bbox/moderate/iou0.7/R11,bbox/moderate/iou0.7/R40,bev/easy/iou0.5/R11,"
+          "bev/easy/iou0.5/R40,bev/easy/iou0.7/R11,bev/easy/iou0.7/R40,bev/hard/iou0.5/R11,bev/hard/iou0.5/R40,"
+          "bev/hard/iou0.7/R11,bev/hard/iou0.7/R40,bev/moderate/iou0.5/R11,bev/moderate/iou0.5/R40,bev/moderate/iou0.7/R11,"
+          "bev/moderate/iou0.7/R40").split(",")
+SWEEP_MD = ("**sweep (test, 200 frames): checkpoint dp3_s0 step 1500, planner dp, noise none**\n\n| curtains |\n\n"
+            "counted GT (2D heights at native resolution): easy 271, moderate 469, hard 762\n")
+
+
+def test_mean_std_formatting():
+    assert R.fmt([62.0, 63.0, 64.0]) == "63.0 ± 1.0"  # sample std
+    assert R.fmt([62.46]) == "62.5"  # one seed: no std
+    assert R.fmt([]) == "–"
+    assert R.mean_std([1.0])[1] is None
+
+
+def test_a_difference_is_real_only_beyond_twice_the_larger_std():
+    # means 65 and 61, stds sqrt(2) = 1.41 and 1: |4| > 2.83
+    d = R.diff([64.0, 66.0], [60.0, 61.0, 62.0])
+    assert d.delta == pytest.approx(4.0) and d.spread == pytest.approx(2**0.5) and d.real and d.gain and not d.provisional
+    # 2.5 < 2 * 1.41: not real, in either direction
+    assert not R.diff([64.0, 66.0], [62.0, 63.0]).real and not R.diff([62.0, 63.0], [64.0, 66.0]).loss
+    assert R.diff([62.0, 63.0], [58.0, 58.0]).gain  # the larger std is 0.71, not the 0 of the second side
+    one = R.diff([64.0], [60.0])  # one seed each: spread unknown, verdict by the sign, provisional
+    assert one.spread is None and one.provisional and one.gain and "spread unknown" in str(one)
+    mixed = R.diff([64.0], [60.0, 62.0])  # the known std is a lower bound of the larger one
+    assert mixed.spread == pytest.approx(2**0.5) and mixed.provisional and mixed.real
+    assert "not real" in str(R.diff([64.0, 66.0], [62.0, 63.0])) and "real" in str(d)
+
+
+def test_oracle_fraction():
+    assert R.oracle_fraction(3.0, 6.0) == 0.5
+    assert R.oracle_fraction(-1.0, 4.0) == -0.25
+    assert R.oracle_fraction(3.0, 0.0) is None and R.oracle_fraction(3.0, -1.0) is None  # nothing to recover
+
+
+def write_sweep(path: Path, r11: list[float], r40: list[float] | None = None) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    rows = [",".join(HEADER)]
+    for k, (a, b) in enumerate(zip(r11, r40 or r11)):
+        values = {c: 40.0 for c in HEADER[1:]} | {R.KEY: a, R.KEY40: b, "bev/moderate/iou0.5/R11": a, "bev/moderate/iou0.5/R40": b}
+        rows.append(",".join([str(k), *(f"{values[c]:.4f}" for c in HEADER[1:])]))
+    path.write_text("\n".join(rows) + "\n")
+
+
+def finish(runs: Path, job, commit: str = "a" * 40) -> None:
+    record = {"wall_s": 600.0, "commit": commit, "uncommitted_changes": False, "host": "vm", "cpus": 2, "torch": "2", "python": "3"}
+    (runs / f"{job.name}.run.json").write_text(json.dumps(record))
+
+
+E = {0: -0.5, 1: 0.0, 2: 0.5}  # per-seed offsets: std 0.5 over three seeds, 0.35 over the first two
+
+
+def fake_study(runs: Path) -> dict:
+    """Every run of the default plan, finished, with hand-picked 3D AP@0.5 (moderate) values (see the test)."""
+    for s in (0, 1, 2):
+        (runs / f"calib_dp3_s{s}.calibration.json").parent.mkdir(parents=True, exist_ok=True)
+        (runs / f"calib_dp3_s{s}.calibration.json").write_text('{"scale": 2.0, "bias": 0.3}')
+    jobs = R.plan(runs, [0, 1, 2], [0, 1], 1500)
+    base = {"dp3": [50, 62, 63, 64, *[64.5] * 7], "dp1": [50, 62], **{b: [50, 58] for b in R.BASELINES}, "fixed_45": [50, 61.6],
+            "sb_only": [52, 51, 50, 50], "offline": [55, 58, 59, 60], "eval_noise": [49, 59, 60, 61], "noise10_trained": [48, 55, 56, 57],
+            "eval_oracle": [50, 70, 70, 70], "oracle3": [55, 54, 54, 54], "eval_visibility": [50, 63, 64, 65]}
+    for j in jobs.values():
+        if j.family in base:
+            r11 = [v + E[j.seed] for v in base[j.family]]
+            r40 = [v - 3 if k == 1 and j.family == "dp3" else v for k, v in enumerate(r11)]  # R40: one curtain adds only +9
+            write_sweep(runs / j.output, r11, r40)
+            if j.output.endswith("sweep_test.csv"):
+                (runs / j.output).with_suffix(".md").write_text(SWEEP_MD)
+        elif j.family.startswith("diag"):
+            reached = {"diag_entropy": 28, "diag_visibility": 39}[j.family] + j.seed
+            (runs / j.output).write_text(f"200 test frames\nplanner  returns\ndp  838  14.1%  77.8%  45.2%  13.5%  {reached}/207\n")
+        finish(runs, j)
+    timing = ["planner,curtains,total_s,ci95_s", *(f"dp,{k},{0.03 * (k + 1):.3f},0.001" for k in range(4)),
+              *(f"random,{k},1.0,0.001" for k in range(4))]
+    (runs / "eval_dp3_s0_noise" / "timing.csv").write_text("\n".join(timing) + "\n")
+    return jobs
+
+
+def test_claims_and_targets_on_a_fake_runs_folder(tmp_path):
+    runs = tmp_path / "runs"
+    jobs = fake_study(runs)
+    g = R.groups(jobs, runs)
+    assert sorted(g["dp3"]) == [0, 1, 2] and sorted(g["dp1"]) == [0, 1] and sorted(g["oracle3"]) == [0]
+    verdicts = R.claims(g, R.timing_rows(jobs, runs), R.KEY)
+    # 1: 0->1 +12, 1->3 +2 (2 x 0.5 = 1: real); 2: 3->10 +0.5 (not real); 3: DP - fixed_45 = +0.4 < 2 x 0.35;
+    # 4: 64 vs 50; 5: offline 60, a real drop but not below half; 6a: drop 3 < 5; 6b: drop 7; 7: +0.03 s per curtain
+    assert [v.ok for v in verdicts] == [True, False, False, True, False, True, False, True]
+    assert verdicts[6].provisional and not verdicts[3].provisional  # noise10_trained: one seed
+    goals = R.targets(g, R.KEY)
+    # +12 >= 10; 1->3 real; fixed_45 too close; sb_only below; DP +12 of the oracle's +20 = 60 % on the same models;
+    # the oracle-trained model loses 1 with its curtain: nothing to recover (undefined: not met)
+    assert [v.ok for v in goals] == [True, True, False, True, True, False]
+    assert "DP recovers 60% of the oracle gain" in goals[4].numbers and "undefined" in goals[5].numbers
+    assert R.targets(g, R.KEY40)[0].ok is False  # at R40 one curtain adds 9
+
+    out = tmp_path
+    text = R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
+    assert "one consistent set of runs" in text and "43 of 43 done" in text and "not run yet" not in text
+    assert "200 frames; counted GT (2D heights at native resolution): easy 271, moderate 469, hard 762" in text
+    assert "| 1 | 62.0 ± 0.5 | " in text  # the main table, mean ± std over the three seeds
+    assert "they differ on: after one DP curtain, at least 10 points" in text
+    assert "14.0 ± 0.5 % (87 / 621)" in text  # entropy: 28 + 29 + 30 of 3 x 207 missed cars
+    assert (out / "ap_vs_curtains.png").exists()
+
+    finish(runs, jobs["dp3_s2"], commit="b" * 40)
+    assert "NOT one consistent set of runs" in R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
+
+
+def test_report_only_on_an_empty_folder_lists_every_run_as_not_run_yet(tmp_path):
+    proc = subprocess.run([sys.executable, "benchmarks/reproduce.py", "--report-only", "--out", str(tmp_path)],
+                          cwd=ROOT, capture_output=True, text=True, env={"OMP_NUM_THREADS": "1", "PATH": ""})
+    assert proc.returncode == 0, proc.stderr
+    text = (tmp_path / "report.md").read_text()
+    jobs = R.plan(tmp_path / "runs", R.MAIN_SEEDS, R.SEEDS, R.STEPS)
+    for name, job in jobs.items():
+        assert f"| {name} | {job.family} | not run yet |" in text
+        assert R.shlex.join(job.argv()) in text  # its command, to run it by hand
+    assert "0 of 43 done" in text
+    assert text.count("**not run yet**") == 8 + 6  # every claim and every target
+    assert not (tmp_path / "runs").exists()  # nothing was run
+
+
+def test_every_command_composes(compose, tmp_path):
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    for s in R.MAIN_SEEDS:  # as the calibrations write them, so that the visibility runs carry numbers
+        (runs / f"calib_dp3_s{s}.calibration.json").write_text('{"scale": 2.2283, "bias": 0.3761}')
+    jobs = R.plan(runs, R.MAIN_SEEDS, R.SEEDS, R.STEPS)
+    assert len(jobs) == 3 + 2 * (1 + len(R.BASELINES) + 2) + 2 + 6 * 3
+    for job in jobs.values():
+        cfg = compose(list(job.composes), tmp_path, config_name=job.config)
+        if job.script == "lc_active.train":
+            assert cfg.seed == job.seed and cfg.trainer.max_steps == 1500 and cfg.test, job.name
+            assert job.args[-1] == f"hydra.run.dir={runs / job.name}" and job.output == f"{job.name}/sweep_test.csv"
+        if job.family in R.BASELINES:
+            assert (cfg.planner_name, cfg.max_curtains, cfg.eval_curtains) == (job.family, 1, 1)
+        expected = {"dp3": ("dp", 3, 10), "dp1": ("dp", 1, 1), "sb_only": ("dp", 0, 3), "offline": ("dp", 3, 3),
+                    "noise10_trained": ("dp", 3, 3), "oracle3": ("oracle", 3, 3), "eval_oracle": ("oracle", 3, 3),
+                    "eval_noise": ("dp", 3, 3), "eval_visibility": ("dp", 3, 3)}.get(job.family)
+        if expected:
+            assert (cfg.planner_name, cfg.max_curtains, cfg.eval_curtains) == expected, job.name
+        assert cfg.generation == ("offline" if job.family == "offline" else "online")
+        assert cfg.noise == ("paper10" if job.family == "noise10_trained" else None)
+        if job.family == "eval_noise":
+            assert "noise_sweep" in cfg.callbacks and ("timing" in cfg.callbacks) == (job.seed == R.MAIN_SEEDS[0])
+        if job.script == "lc_active.evaluate":
+            assert cfg.ckpt_path == str(runs / f"dp3_s{job.seed}" / "checkpoints" / "last.ckpt")
+        if job.family in ("eval_visibility", "diag_visibility"):
+            assert cfg.utility == "visibility" and dict(cfg.calibration) == {"scale": 2.2283, "bias": 0.3761}
+        if job.family.startswith("diag"):
+            assert job.args[-2:] == ("--planners", "dp")  # --planners takes every word after it: the overrides go before
+    assert {R.depth(j, jobs) for j in jobs.values()} == {0, 1, 2}
+    assert R.depth(jobs["eval_dp3_s1_visibility"], jobs) == 2 and R.depth(jobs["calib_dp3_s1"], jobs) == 1
+
+
+def test_execute_runs_in_waves_resumes_and_skips_what_lacks_its_inputs(tmp_path, monkeypatch):
+    runs = tmp_path / "runs"
+    ran = []
+
+    def fake_run(job, runs_):  # what a successful run leaves behind
+        ran.append((job.name, job.args))
+        out = runs_ / job.output
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text('{"scale": 2.5, "bias": -0.5}' if job.family == "calib" else "")
+        finish(runs_, job)
+        return 1.0
+
+    monkeypatch.setattr(R, "run_job", fake_run)
+    monkeypatch.setattr(R, "prepare_data", lambda plan: None)
+    make_plan = lambda: R.plan(runs, [0, 1], [0], 10)  # noqa: E731
+    selected = {"eval_dp3_s0_visibility", "calib_dp3_s0", "dp3_s0", "eval_dp3_s1_oracle"}
+    assert R.execute(selected, runs, make_plan, 1) == []
+    # trainings first, then what reads a checkpoint, then what reads a calibration; dp3_s1 was not selected
+    assert [name for name, _ in ran] == ["dp3_s0", "calib_dp3_s0", "eval_dp3_s0_visibility"]
+    assert "calibration.scale=2.5" in ran[-1][1] and "calibration.bias=-0.5" in ran[-1][1]
+    ran.clear()
+    assert R.execute(selected, runs, make_plan, 1) == [] and ran == []  # all done: nothing repeats
