@@ -5,9 +5,15 @@
 For the first test frames (the configured data, default the synthetic main job), runs the loop with the
 checkpoint's detector for one curtain of ``--planner`` and prints, after 0 and 1 curtains: the share of the
 *easy* GT cars (unoccluded, 2D box >= 40 px at native resolution) found by a detection at BEV IoU >= 0.5 and
-at any overlap (>= 0.1), detections per frame, and false positives per frame (score >= 0.5, no overlap with any
+at any overlap (>= 0.1), detections per frame, "loose" boxes per frame (on a GT car at BEV IoU 0.1-0.5: a false
+positive at IoU 0.5, or a second box on the car), and false positives per frame (score >= 0.5, no overlap with any
 GT Car), split by whether they lie on another labelled object (Van, Truck, Pedestrian, DontCare) or on
-unlabelled structure (walls, medians, poles, trees, the ground).
+unlabelled structure (walls, medians, poles, trees, the ground). Then, for the GT cars in the detector's range,
+split into those the curtain reached (at least one of its returns inside the box grown by 0.3 m) and those it
+missed, and by whether they count at moderate (2D height >= 25 px at native resolution, occlusion <= 1,
+truncation <= 0.3): the share found (a detection at BEV IoU >= 0.5) before and after the curtain, and the mean
+score of the best such detection (0 when none). If curtain returns on a car are evidence of that car, the
+reached cars' share and score rise.
 """
 
 from __future__ import annotations
@@ -22,6 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from conftest import compose_config  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
+from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.geometry.iou import bev_iou  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
 from lc_active.pretrained import resolve_checkpoint  # noqa: E402
@@ -52,10 +59,45 @@ def main() -> None:
     loop = datamodule.loop
     planner = make_planner(compose_config([*args.overrides, f"planner={args.planner}"], Path("/tmp/evidence")).planner, loop.device_model)
     n = min(args.frames, len(dataset))
-    rows = [dict(easy=0, found=0, touched=0, dets=0, fp_labelled=0, fp_other=0) for _ in range(2)]
+    rows = [dict(easy=0, found=0, touched=0, dets=0, loose=0, fp_labelled=0, fp_other=0) for _ in range(2)]
+    # the cars in range the curtain reached (>= 1 of its returns in the box grown by 0.3 m) and those it missed:
+    # found (a detection at BEV IoU >= 0.5) after 0 and after 1 curtain
+    lo, hi = detector.voxelizer.point_cloud_range[:3], detector.voxelizer.point_cloud_range[3:]
+    reach = {f"{r}, {c}": [0, 0, 0, 0.0, 0.0] for r in ("reached", "missed") for c in ("moderate", "not moderate")}
+    # per group: cars, found before, found after, summed best score before / after (0 when not found)
     for start in range(0, n, 4):
         scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, n))])
         steps = loop.run(detector, scenes.depth, scenes.camera, 1, planner=planner, generator=torch.Generator().manual_seed(0), scenes=scenes)
+        for b in range(len(scenes)):
+            car = torch.tensor([name == "Car" for name in scenes.names[b]], dtype=torch.bool)
+            gt = scenes.boxes[b][car]
+            gt = gt[((gt[:, :3] >= torch.tensor(lo)) & (gt[:, :3] <= torch.tensor(hi))).all(1)]
+            returns = steps[1].points[steps[0].points.shape[0]:]
+            returns = returns[returns[:, 0] == b, 1:4]
+            in_range = ((scenes.boxes[b][:, :3] >= torch.tensor(lo)) & (scenes.boxes[b][:, :3] <= torch.tensor(hi))).all(1)
+            keep = car & in_range
+            height = (scenes.bbox2d[b][keep, 3] - scenes.bbox2d[b][keep, 1] + 1) / scenes.image_scale
+            moderate = (height >= 25) & (scenes.occluded[b][keep] <= 1) & (scenes.truncated[b][keep] <= 0.3)
+            hit = points_in_boxes(returns.double(), gt.double(), 0.3).any(0) if len(gt) else torch.zeros(0, dtype=torch.bool)
+            found, score = [], []
+            for k in (0, 1):
+                dets = steps[k].detections[b]
+                if len(gt) and len(dets["boxes"]):
+                    iou = bev_iou(gt.double(), dets["boxes"].double())  # (M, D)
+                    match = iou >= 0.5
+                    found.append(match.any(1))
+                    score.append(torch.where(match, dets["scores"].double().unsqueeze(0), 0.0).amax(1))
+                else:
+                    found.append(torch.zeros(len(gt), dtype=torch.bool))
+                    score.append(torch.zeros(len(gt), dtype=torch.float64))
+            for r, rsel in (("reached", hit), ("missed", ~hit)):
+                for c, csel in (("moderate", moderate), ("not moderate", ~moderate)):
+                    sel, row = rsel & csel, reach[f"{r}, {c}"]
+                    row[0] += int(sel.sum())
+                    row[1] += int((found[0] & sel).sum())
+                    row[2] += int((found[1] & sel).sum())
+                    row[3] += float(score[0][sel].sum())
+                    row[4] += float(score[1][sel].sum())
         for k, step in enumerate(steps):
             for b in range(len(scenes)):
                 car = torch.tensor([name == "Car" for name in scenes.names[b]], dtype=torch.bool)
@@ -71,14 +113,23 @@ def main() -> None:
                 r["found"] += int((easy & (best >= 0.5)).sum())
                 r["touched"] += int((easy & (best >= 0.1)).sum())
                 r["dets"] += len(boxes)
+                on_car = best_overlap(gt, boxes, 0)
+                r["loose"] += int(((on_car >= 0.1) & (on_car < 0.5)).sum())  # on a car, but below IoU 0.5: a FP at 0.5
                 r["fp_labelled"] += int((fp & on_labelled).sum())
                 r["fp_other"] += int((fp & ~on_labelled).sum())
     print(f"{n} test frames, detector {args.ckpt}, curtain by {args.planner}")
     print(f"{'curtains':>8}{'easy cars':>10}{'found IoU>=0.5':>16}{'any overlap':>13}{'dets/frame':>12}"
-          f"{'FP/frame on labelled':>22}{'FP/frame elsewhere':>20}")
+          f"{'loose boxes/frame':>19}{'FP/frame on labelled':>22}{'FP/frame elsewhere':>20}")
     for k, r in enumerate(rows):
         print(f"{k:>8}{r['easy']:>10}{r['found'] / max(r['easy'], 1):>16.1%}{r['touched'] / max(r['easy'], 1):>13.1%}"
-              f"{r['dets'] / n:>12.2f}{r['fp_labelled'] / n:>22.2f}{r['fp_other'] / n:>20.2f}")
+              f"{r['dets'] / n:>12.2f}{r['loose'] / n:>19.2f}{r['fp_labelled'] / n:>22.2f}{r['fp_other'] / n:>20.2f}")
+
+
+    print(f"\n{'cars in range, curtain':<30}{'cars':>6}{'found before':>14}{'found after 1 curtain':>23}"
+          f"{'mean score before':>19}{'after':>7}")
+    for key, (cars, before, after, s0, s1) in reach.items():
+        c = max(cars, 1)
+        print(f"{key:<30}{cars:>6}{before / c:>14.1%}{after / c:>23.1%}{s0 / c:>19.3f}{s1 / c:>7.3f}")
 
 
 if __name__ == "__main__":
