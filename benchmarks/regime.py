@@ -29,7 +29,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from reproduce import ROOT, job_env, prepare_data, read_sweep  # noqa: E402
+from reproduce import ROOT, job_env, mean_std, prepare_data, read_sweep  # noqa: E402
 
 MAIN = "+experiment=synthetic_3curtains"
 TRAIN = {
@@ -44,11 +44,22 @@ INVESTIGATIONS = {
     "oracle3_scene": [*ORACLE, "curtain.return_position=scene", "task_name=synthetic_oracle3_scene"],
     "oracle3_n160": [*ORACLE, "planner.n_nodes=160", "task_name=synthetic_oracle3_n160"],
     "oracle3_one": [*ORACLE, "return_feature=one", "task_name=synthetic_oracle3_one"],
-    "oracle3_long": [*ORACLE, "trainer.max_steps=3000", "task_name=synthetic_oracle3_long"],
     # training curtains: half from ground truth, half by the DP on the detector's entropy (no GT shortcut)
     "mix3": [*ORACLE, "planner.oracle_fraction=0.5", "task_name=synthetic_mix3"],
     # the feature-channel finding carried to the paper's method: DP curtains, returns fused with feature 1.0
     "dp3_one": [MAIN, "return_feature=one", "task_name=synthetic_dp3_one"],
+    # the two best changes together: feature 1.0 and half the training curtains from the DP on entropy
+    "mix3_one": [*ORACLE, "planner.oracle_fraction=0.5", "return_feature=one", "task_name=synthetic_mix3_one"],
+    # the spread: oracle3_one with another seed (weights, sample order, k draws, curtains)
+    "oracle3_one_seed1": [*ORACLE, "return_feature=one", "seed=1", "task_name=synthetic_oracle3_one"],
+    # against oracle3_one: the training budget (2x the steps), and the physical sheet (half the band, so half
+    # the distance between a return's reported curtain point and the surface)
+    "oracle3_one_long": [*ORACLE, "return_feature=one", "trainer.max_steps=3000", "task_name=synthetic_oracle3_one_long"],
+    "oracle3_one_phys": [*ORACLE, "curtain=physical", "return_feature=one", "task_name=synthetic_oracle3_one_phys"],
+    # against oracle3_one: the paper's 0.05 m voxels instead of the CPU preset's 0.08 m (BEV 200 x 176, 0.4 m cells)
+    "oracle3_one_v05": [*ORACLE, "return_feature=one", "model.voxel_size=[0.05,0.05,0.1]", "task_name=synthetic_oracle3_one_v05"],
+    # the paper's method on the physical sheet (trained and evaluated with it)
+    "dp3_phys": [MAIN, "curtain=physical", "task_name=synthetic_dp3_phys"],
 }
 TRAIN.update(INVESTIGATIONS)
 # evaluation name -> (trained run, planner, curtains)
@@ -63,10 +74,18 @@ EVALS = {
     **{f"{name}@oracle": (name, "oracle", 3) for name in INVESTIGATIONS},
     "mix3@dp": ("mix3", "dp", 3),
     "dp3_one@dp": ("dp3_one", "dp", 3),
+    "mix3_one@dp": ("mix3_one", "dp", 3),
+    "dp3_phys@dp": ("dp3_phys", "dp", 3),
     # beyond the paper (issue 13): the DP model's curtains placed on the visibility-aware utility
     "dp3@dp_visibility": ("dp3", "dp", 3),
+    # the DP model under oracle curtains whose returns sit nearer the surface: the scene point itself (not
+    # physical), and the physical sheet (half the band); the model is the same, only the returns change
+    "dp3@oracle_scene": ("dp3", "oracle", 3),
+    "dp3@oracle_physical": ("dp3", "oracle", 3),
 }
-EVAL_EXTRA = {"dp3@dp_visibility": ["+experiment=synthetic_visibility"]}  # composes utility=visibility, p0
+EVAL_EXTRA = {"dp3@dp_visibility": ["+experiment=synthetic_visibility"],  # composes utility=visibility, p0
+              "dp3@oracle_scene": [MAIN, "curtain.return_position=scene"],
+              "dp3@oracle_physical": [MAIN, "curtain=physical"]}
 INVESTIGATION = """## Investigation (issue: curtain returns must become evidence)
 
 Each line changes one thing against the row above it and is measured on the 200 held-out test frames.
@@ -192,16 +211,25 @@ def ap(runs: Path, name: str, k: int, key: str = "3d/moderate/iou0.5/R11") -> fl
 def targets(runs: Path) -> list[str]:
     """The issue's two targets (3D AP@0.5, moderate, R11, gain of one oracle curtain over 0 curtains)."""
     lines = ["## Targets (3D AP@0.5, moderate, R11: one oracle curtain against none)", ""]
-    for name, need in (("oracle3@oracle", 10.0), ("oracle3_one@oracle", 10.0), ("mix3@oracle", 10.0), ("dp3@oracle", 5.0),
-                       ("dp3_one@oracle", 5.0)):
+    oracle_trained = ("oracle3", "oracle3_one", "oracle3_one_seed1", "oracle3_one_long", "oracle3_one_phys", "oracle3_one_v05",
+                      "mix3", "mix3_one")
+    for name, need in (*((f"{n}@oracle", 10.0) for n in oracle_trained), ("dp3@oracle", 5.0), ("dp3_one@oracle", 5.0),
+                       ("dp3@oracle_physical", 5.0), ("dp3_phys@oracle", 5.0)):
         a0, a1 = ap(runs, name, 0), ap(runs, name, 1)
         if a0 is None:
             lines.append(f"- {name}: not run")
             continue
         r0, r1 = ap(runs, name, 0, "3d/moderate/iou0.5/R40"), ap(runs, name, 1, "3d/moderate/iou0.5/R40")
         verdict = "met" if a1 - a0 >= need else "NOT met"
-        lines.append(f"- model {name.split('@')[0]}, oracle curtains: {a0:.1f} -> {a1:.1f} ({a1 - a0:+.1f}; target >= +{need:.0f}: "
+        lines.append(f"- model {name.split('@')[0]}, {name.split('@')[1].replace('_', ' ')} curtains: {a0:.1f} -> {a1:.1f} ({a1 - a0:+.1f}; target >= +{need:.0f}: "
                      f"**{verdict}**); R40 {r0:.1f} -> {r1:.1f} ({r1 - r0:+.1f})")
+    gains = [ap(runs, n, 1) - ap(runs, n, 0) for n in ("oracle3_one@oracle", "oracle3_one_seed1@oracle") if ap(runs, n, 0) is not None]
+    gains40 = [ap(runs, n, 1, "3d/moderate/iou0.5/R40") - ap(runs, n, 0, "3d/moderate/iou0.5/R40")
+               for n in ("oracle3_one@oracle", "oracle3_one_seed1@oracle") if ap(runs, n, 0) is not None]
+    if len(gains) == 2:
+        (m, sd), (m40, sd40) = mean_std(gains), mean_std(gains40)
+        lines.append(f"- model oracle3_one over seeds 0 and 1: {m:+.1f} ± {sd:.1f} (R40 {m40:+.1f} ± {sd40:.1f}); "
+                     f"target >= +10: **{'met' if m >= 10 else 'NOT met'}** on the mean")
     return lines
 
 
