@@ -19,3 +19,19 @@ def config_and_split(overrides: list[str], split: str, scratch: str):
     data = instantiate(cfg.data)
     data.setup("fit" if split in ("train", "val") else "test")
     return cfg, data.dataset(split)
+
+
+def trained_loop(overrides: list[str], ckpt: str, scratch: str):
+    """``(cfg, datamodule, detector)`` for the composed ``overrides``: the datamodule set up for the test split
+    (its ``loop`` is the configured active-perception loop) and the checkpoint's detector (a path or a shipped
+    model's name) in eval mode."""
+    import torch
+
+    from lc_active.pretrained import resolve_checkpoint
+    from lc_active.train import build
+
+    cfg = compose_config(overrides, Path(scratch))
+    datamodule, module, _ = build(cfg)
+    datamodule.setup("test")
+    module.load_state_dict(torch.load(resolve_checkpoint(ckpt), map_location="cpu", weights_only=False)["state_dict"])
+    return cfg, datamodule, module.detector.eval()

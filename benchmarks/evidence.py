@@ -24,15 +24,13 @@ from pathlib import Path
 
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from conftest import compose_config  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import compose_config, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.geometry.iou import bev_iou  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
-from lc_active.pretrained import resolve_checkpoint  # noqa: E402
-from lc_active.train import build  # noqa: E402
 
 
 def best_overlap(a: torch.Tensor, b: torch.Tensor, dim: int) -> torch.Tensor:
@@ -50,11 +48,7 @@ def main() -> None:
     parser.add_argument("overrides", nargs="*", default=["+experiment=synthetic_3curtains"])
     args = parser.parse_args()
     torch.set_num_threads(1)
-    cfg = compose_config(args.overrides, Path("/tmp/evidence"))
-    datamodule, module, _ = build(cfg)
-    datamodule.setup("test")
-    module.load_state_dict(torch.load(resolve_checkpoint(args.ckpt), map_location="cpu", weights_only=False)["state_dict"])
-    detector = module.detector.eval()
+    _, datamodule, detector = trained_loop(args.overrides, args.ckpt, "/tmp/evidence")
     dataset = datamodule.scenes.dataset("test")
     loop = datamodule.loop
     planner = make_planner(compose_config([*args.overrides, f"planner={args.planner}"], Path("/tmp/evidence")).planner, loop.device_model)

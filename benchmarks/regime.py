@@ -125,22 +125,60 @@ Each line changes one thing against the row above it and is measured on the 200 
    - *training curtains* (`mix3`: half the training curtains from ground truth, half by the DP on entropy, so
      returns on walls, medians and the ground are seen too): 63.0 -> 65.0 (+2.1; R40 +3.6): mixing removes part
      of the shortcut (easy cars lose 1.9 instead of 7.3 at R40), less than the feature change;
-   - *training budget*: 1.5x the steps did not create a curtain gain in the earlier study
-     (`results/report.md`); the 2x run here was stopped for time (not run).
-6. **The paper's method with the finding** (`dp3_one`: DP curtains, returns with feature 1.0): with DP curtains
-   61.8 -> 63.5 (+1.7; R40 +3.5), like `dp3` (+1.1); with oracle curtains 61.8 -> 58.8 (-3.0; easy R40 -6.6).
-   The second target (a DP-trained model gains >= 5 from one oracle curtain) is not met by either: DP training
-   curtains put 14.5 % of their returns on cars (`superseded_oracle_lidar_evidence/diagnostics.txt`, 40 test
-   frames; the oracle's: 51 %), so a DP-trained detector never learns what dense returns on a car look like,
-   and the curtain-point returns blur the near cars it already localises.
-7. **Not met, and where it stands.** Target 1 (oracle-trained +10 at R11): best +9.5 (`oracle3_one`); R40
-   +8.6; measured once per configuration (one seed). Target 2 (DP-trained +5): -0.4 / -3.0. What remains
-   untested: the two best changes together (feature 1.0 and mixed training curtains), the physical sheet
-   (half the band, so half the position error), several seeds, and a longer budget in this regime.
-8. **Visibility-aware utility** (issue 13): with this detector it changes no plan. The focal-loss head keeps
-   every anchor's probability near 0.015 (entropy >= 0.07 bits everywhere, median 0.11) while the prior's
-   entropy is 0.0077 bits, so the floor never binds (`dp3 | dp visibility` rows = `dp3 | dp`). It needs a
-   calibrated detector (negatives far below p0) to act.
+   - *seed* (`oracle3_one_seed1`, the feature-1.0 model with seed 1): 58.0 -> 68.2 (+10.3; R40 +13.1); over
+     the two seeds **+9.9 ± 0.5 (R40 +10.8 ± 3.2)**: at the target, not reliably above it;
+   - *how returns enter the detector* (`benchmarks/voxel_budget.py`, `voxel_budget.txt`, 40 frames): the voxel
+     caps never bind (at most 1503 voxels per frame after 3 oracle curtains, against 17000 in training and
+     40000 in evaluation); after one oracle curtain 99.7 % of the returns on cars reach the detector (the rest
+     are the 6th+ point of a voxel); 0.2 % of the voxels with returns also hold LiDAR points, so the voxel mean
+     does not dilute them; the ~10 % of returns outside the detector's range are above z = 1 m or beyond
+     70.4 m, none on a car. Ruled out;
+   - *training budget* (`oracle3_one_long`, 3000 steps): 64.4 -> 74.1 (+9.7; R40 +9.0): every AP rises by
+     ~7 points with or without the curtain, the curtain's gain does not change. Not what limits the gain;
+   - *the physical sheet* (`oracle3_one_phys`, `curtain=physical` in training and evaluation: half the band,
+     so half the distance from a return to the surface): 63.2 -> 67.0 (+3.8; R40 +7.5): the 0-curtain AP is
+     5.5 points higher than `oracle3_one`'s and the 1-curtain AP the same;
+   - *voxel size* (`oracle3_one_v05`, the paper's 0.05 m voxels): VOXEL_RESULT;
+   - *the two best changes together* (`mix3_one`: feature 1.0 and half the training curtains by the DP):
+     63.0 -> 63.0 (+0.0; R40 +3.2): worse than either alone. DP training curtains put 86 % of their returns
+     off the cars, so a detector that cannot tell returns from LiDAR points by their feature learns to
+     discount them.
+6. **Are curtain returns evidence now? Yes** (`benchmarks/evidence.py`, 200 test frames, `evidence_*.txt`).
+   The cars one oracle curtain reaches are found (a detection at BEV IoU >= 0.5) far more often after it, the
+   cars it misses exactly as often (the control):
+
+   | model | reached, moderate | reached, not moderate | missed | loose boxes / frame |
+   |---|---|---|---|---|
+   | `dp3` (DP-trained) | 66.9 -> 71.9 % | 17.1 -> 42.3 % | 79.0 -> 79.0 % | 0.47 -> 0.73 |
+   | `oracle3_one` | 60.5 -> 74.7 % | 12.3 -> 60.0 % | 77.0 -> 77.0 % | 0.33 -> 0.66 |
+   | `oracle3` (intensity feature) | 61.9 -> 74.7 % | 13.5 -> 59.0 % | 78.5 -> 78.5 % | 0.31 -> 0.65 |
+
+   (281 reached cars count at moderate, 310 do not: the oracle weighs every car alike, and more than half of
+   what it reaches are far, occluded or truncated cars the moderate AP ignores.) Two things keep this from
+   the moderate AP: most of the new finds are cars that do not count, and a curtain return sits at the
+   curtain point, up to 0.8 x the band from the surface (~0.5 m at 30 m with the original band), so boxes fit
+   to returns are often loose: "loose boxes" (on a car at BEV IoU 0.1-0.5, false positives at IoU 0.5) rise by
+   0.26 per frame for the DP model, more than the moderate cars it newly finds (0.07 per frame). With the
+   intensity feature the oracle-trained model also adds false positives away from any object (0.05 -> 0.14 per
+   frame): the shortcut of item 4.
+7. **The return band is what limits the DP-trained model** (same `dp3` checkpoint, trained with the original
+   band; only the evaluation's returns change): with the original band one oracle curtain gives -0.4 (R40
+   +1.0, 3D@0.7 39.9 -> 34.7); with scene-point returns +2.3 (R40 +3.7); with the physical sheet **+2.8 (R40
+   +4.0, 3D@0.7 39.9 -> 39.0, easy cars no longer lose)**. Trained with the physical sheet too (`dp3_phys`):
+   DP3_PHYS_RESULT. The feature change does not carry over to DP training (`dp3_one`: +1.7 with DP
+   curtains, -3.0 with oracle curtains): its training curtains rarely touch a car.
+8. **Where the targets stand.** Target 1 (oracle-trained, +10 at R11): +9.9 ± 0.5 over two seeds of
+   `oracle3_one` (+9.5 and +10.3), +9.7 at twice the budget: at the target, not above it within the spread.
+   Target 2 (DP-trained, +5): not met with the paper's band (best -0.4); TARGET2_SUMMARY. Every listed
+   candidate cause was measured: feature channel (the shortcut; fixed by feature 1.0 for oracle training),
+   training curtains, returned position and band (the limit), node spacing, voxelisation (ruled out),
+   budget (ruled out), voxel size (VOXEL_SHORT).
+9. **Visibility-aware utility** (issue 13, `results/visibility.md`): on the raw focal-loss probabilities it
+   changed no plan (every anchor near p = 0.015, entropy >= 0.07 bits, above the prior's 0.0077 bits). With
+   Platt scaling fitted on the validation split (`calibration: {scale: 2.23, bias: 0.38}`, background entropy
+   median 0.0020 bits) the floor binds: DP curtains reach 18.8 % of the cars the single beam missed instead of
+   13.5 % (200 frames), and 3D AP@0.5 after 1 / 3 curtains is 64.8 / 63.2 instead of 63.6 / 61.0 (the
+   `dp3 | dp visibility` rows above are the uncalibrated utility).
 """
 
 COLUMNS = [(f"{m}@{t} {ap}", f"{metric}/moderate/iou{t}/{ap}") for ap in ("R11", "R40")

@@ -21,14 +21,12 @@ from pathlib import Path
 
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from conftest import compose_config  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
-from lc_active.pretrained import resolve_checkpoint  # noqa: E402
-from lc_active.train import build  # noqa: E402
 
 
 def tagged(cloud: torch.Tensor, num_lidar: int, scenes) -> torch.Tensor:
@@ -56,11 +54,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     torch.manual_seed(0)
-    cfg = compose_config([*args.overrides, f"planner={args.planner}"], Path("/tmp/voxel_budget"))
-    datamodule, module, _ = build(cfg)
-    datamodule.setup("test")
-    module.load_state_dict(torch.load(resolve_checkpoint(args.ckpt), map_location="cpu", weights_only=False)["state_dict"])
-    detector = module.detector.eval()
+    cfg, datamodule, detector = trained_loop([*args.overrides, f"planner={args.planner}"], args.ckpt, "/tmp/voxel_budget")
     voxelizer = detector.voxelizer
     lo = torch.tensor(voxelizer.point_cloud_range[:3])
     hi = torch.tensor(voxelizer.point_cloud_range[3:])
