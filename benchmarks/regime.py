@@ -138,7 +138,9 @@ Each line changes one thing against the row above it and is measured on the 200 
    - *the physical sheet* (`oracle3_one_phys`, `curtain=physical` in training and evaluation: half the band,
      so half the distance from a return to the surface): 63.2 -> 67.0 (+3.8; R40 +7.5): the 0-curtain AP is
      5.5 points higher than `oracle3_one`'s and the 1-curtain AP the same;
-   - *voxel size* (`oracle3_one_v05`, the paper's 0.05 m voxels): VOXEL_RESULT;
+   - *voxel size* (`oracle3_one_v05`, the paper's 0.05 m voxels, BEV 200 x 176 of 0.4 m): 59.2 -> 58.8 (-0.4;
+     R40 +2.5), at 2.6x the step time (39 min): at this budget the finer grid does worse with and without
+     curtains. The CPU preset's 0.08 m voxels are not what limits the gain;
    - *the two best changes together* (`mix3_one`: feature 1.0 and half the training curtains by the DP):
      63.0 -> 63.0 (+0.0; R40 +3.2): worse than either alone. DP training curtains put 86 % of their returns
      off the cars, so a detector that cannot tell returns from LiDAR points by their feature learns to
@@ -165,14 +167,17 @@ Each line changes one thing against the row above it and is measured on the 200 
    band; only the evaluation's returns change): with the original band one oracle curtain gives -0.4 (R40
    +1.0, 3D@0.7 39.9 -> 34.7); with scene-point returns +2.3 (R40 +3.7); with the physical sheet **+2.8 (R40
    +4.0, 3D@0.7 39.9 -> 39.0, easy cars no longer lose)**. Trained with the physical sheet too (`dp3_phys`):
-   DP3_PHYS_RESULT. The feature change does not carry over to DP training (`dp3_one`: +1.7 with DP
+   62.3 -> 59.6 (-2.7; R40 -2.4; with DP curtains +2.1): the physical sheet returns even fewer points on cars
+   during DP training, so the detector learns even less from them (one seed). The feature change does not carry over to DP training (`dp3_one`: +1.7 with DP
    curtains, -3.0 with oracle curtains): its training curtains rarely touch a car.
 8. **Where the targets stand.** Target 1 (oracle-trained, +10 at R11): +9.9 ± 0.5 over two seeds of
    `oracle3_one` (+9.5 and +10.3), +9.7 at twice the budget: at the target, not above it within the spread.
-   Target 2 (DP-trained, +5): not met with the paper's band (best -0.4); TARGET2_SUMMARY. Every listed
+   Target 2 (DP-trained, +5): not met; -0.4 with the paper's band, best +2.8 (R40 +4.0) with the physical
+   sheet at evaluation. Every listed
    candidate cause was measured: feature channel (the shortcut; fixed by feature 1.0 for oracle training),
    training curtains, returned position and band (the limit), node spacing, voxelisation (ruled out),
-   budget (ruled out), voxel size (VOXEL_SHORT).
+   budget (ruled out), voxel size (ruled out: 0.05 m does worse). What would move target 2 is a DP-trained
+   detector that sees returns on cars during training: its own curtains put 14 % of their returns there.
 9. **Visibility-aware utility** (issue 13, `results/visibility.md`): on the raw focal-loss probabilities it
    changed no plan (every anchor near p = 0.015, entropy >= 0.07 bits, above the prior's 0.0077 bits). With
    Platt scaling fitted on the validation split (`calibration: {scale: 2.23, bias: 0.38}`, background entropy
