@@ -154,6 +154,7 @@ Each line changes one thing against the row above it and is measured on the 200 
    | `dp3` (DP-trained) | 66.9 -> 71.9 % | 17.1 -> 42.3 % | 79.0 -> 79.0 % | 0.47 -> 0.73 |
    | `oracle3_one` | 60.5 -> 74.7 % | 12.3 -> 60.0 % | 77.0 -> 77.0 % | 0.33 -> 0.66 |
    | `oracle3` (intensity feature) | 61.9 -> 74.7 % | 13.5 -> 59.0 % | 78.5 -> 78.5 % | 0.31 -> 0.65 |
+   | `dp3`, the physical sheet's returns | 66.4 -> 72.6 % | 17.0 -> 47.9 % | 79.4 -> 79.4 % | 0.47 -> 0.56 |
 
    (281 reached cars count at moderate, 310 do not: the oracle weighs every car alike, and more than half of
    what it reaches are far, occluded or truncated cars the moderate AP ignores.) Two things keep this from
@@ -166,7 +167,8 @@ Each line changes one thing against the row above it and is measured on the 200 
 7. **The return band is what limits the DP-trained model** (same `dp3` checkpoint, trained with the original
    band; only the evaluation's returns change): with the original band one oracle curtain gives -0.4 (R40
    +1.0, 3D@0.7 39.9 -> 34.7); with scene-point returns +2.3 (R40 +3.7); with the physical sheet **+2.8 (R40
-   +4.0, 3D@0.7 39.9 -> 39.0, easy cars no longer lose)**. Trained with the physical sheet too (`dp3_phys`):
+   +4.0, 3D@0.7 39.9 -> 39.0, easy cars no longer lose)**, and the loose boxes rise by 0.09 per frame instead of
+   0.26 (`evidence_dp3_oracle_physical.txt`). Trained with the physical sheet too (`dp3_phys`):
    62.3 -> 59.6 (-2.7; R40 -2.4; with DP curtains +2.1): the physical sheet returns even fewer points on cars
    during DP training, so the detector learns even less from them (one seed). The feature change does not carry over to DP training (`dp3_one`: +1.7 with DP
    curtains, -3.0 with oracle curtains): its training curtains rarely touch a car.
@@ -304,7 +306,9 @@ def report(out: Path, runs: Path, steps: int, walls: dict[str, float], commands:
                   "```", spacing.read_text().rstrip(), "```", ""]
     if notes:
         lines += [notes, ""]
-    lines += ["", "Training wall time (s per step, including the validation sweeps and curtain generation):", ""]
+    lines += ["", "Training wall time (s per step, including the validation sweeps and curtain generation; one run each, "
+              "with as many other jobs on the 2 cores as the study ran at the time (up to 3 for the later runs), so "
+              "compare step times with `benchmarks/training.py`, not here):", ""]
     lines += [f"- {name}: {walls[name] / steps:.3f} s/step ({walls[name] / 60:.1f} min)" for name in TRAIN if name in walls]
     lines += ["", "Commands (from the repository root):", "", "```"] + [commands[n] for n in commands] + ["```", ""]
     return "\n".join(lines)

@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- curtain=physical
+- task_name=synthetic_dp3_phys
+- trainer.max_steps=1500
+- test=false

@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- curtain=physical
+- planner=oracle
+- ckpt_path=results/regime_v2/runs/dp3/checkpoints/last.ckpt
+- eval_curtains=3
+- callbacks=default

@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- planner=dp
+- curtain=physical
+- task_name=synthetic_dp3_phys
+- ckpt_path=results/regime_v2/runs/dp3_phys/checkpoints/last.ckpt
+- eval_curtains=3
+- callbacks=default

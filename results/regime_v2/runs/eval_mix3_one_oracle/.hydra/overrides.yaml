@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- return_feature=one
+- task_name=synthetic_mix3_one
+- ckpt_path=results/regime_v2/runs/mix3_one/checkpoints/last.ckpt
+- eval_curtains=3
+- callbacks=default

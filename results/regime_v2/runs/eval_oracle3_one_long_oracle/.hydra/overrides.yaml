@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- return_feature=one
+- task_name=synthetic_oracle3_one_long
+- ckpt_path=results/regime_v2/runs/oracle3_one_long/checkpoints/last.ckpt
+- eval_curtains=3
+- callbacks=default

@@ -1,0 +1,8 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- curtain=physical
+- return_feature=one
+- task_name=synthetic_oracle3_one_phys
+- ckpt_path=results/regime_v2/runs/oracle3_one_phys/checkpoints/last.ckpt
+- eval_curtains=3
+- callbacks=default

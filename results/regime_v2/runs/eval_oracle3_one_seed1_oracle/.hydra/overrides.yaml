@@ -1,0 +1,8 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- return_feature=one
+- seed=1
+- task_name=synthetic_oracle3_one
+- ckpt_path=results/regime_v2/runs/oracle3_one_seed1/checkpoints/last.ckpt
+- eval_curtains=3
+- callbacks=default

@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- planner.oracle_fraction=0.5
+- return_feature=one
+- task_name=synthetic_mix3_one
+- trainer.max_steps=1500
+- test=false

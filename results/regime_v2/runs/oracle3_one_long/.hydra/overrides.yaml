@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- return_feature=one
+- trainer.max_steps=3000
+- task_name=synthetic_oracle3_one_long
+- test=false

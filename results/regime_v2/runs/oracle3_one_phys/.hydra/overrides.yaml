@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- curtain=physical
+- return_feature=one
+- task_name=synthetic_oracle3_one_phys
+- trainer.max_steps=1500
+- test=false

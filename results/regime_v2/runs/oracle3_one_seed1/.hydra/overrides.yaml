@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- return_feature=one
+- seed=1
+- task_name=synthetic_oracle3_one
+- trainer.max_steps=1500
+- test=false

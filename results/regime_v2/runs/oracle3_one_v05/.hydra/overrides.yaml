@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- return_feature=one
+- model.voxel_size=[0.05,0.05,0.1]
+- task_name=synthetic_oracle3_one_v05
+- trainer.max_steps=1500
+- test=false
