@@ -175,6 +175,14 @@ def git(*args: str) -> str:
     return subprocess.run(["git", *args], capture_output=True, text=True, cwd=ROOT).stdout.strip()
 
 
+def code_version(commit: str) -> str:
+    """What the numbers depend on at ``commit``: the git object ids of src/, conf/ and the scripts that compute
+    numbers (``SCRIPTS`` but this driver, whose report code may change between parts of the study), 12 hex
+    digits. Runs at commits that differ only elsewhere (README, results, other benchmarks) share it."""
+    ids = [git("rev-parse", f"{commit}:{path}") for path in ("src", "conf", *SCRIPTS[1:])]
+    return "".join(ids)[:12] if all(ids) else commit[:12]
+
+
 def done(job: Job, runs: Path) -> bool:
     return (ROOT / runs / job.output).exists() and (ROOT / runs / f"{job.name}.run.json").exists()
 
@@ -497,14 +505,19 @@ def header(jobs: dict[str, Job], runs: Path, steps: int, command: str) -> list[s
     lines = [f"Written by `{command}` (by any part of it, or with `--report-only`) from the finished runs in `{runs}`: "
              f"{len(records)} of {len(jobs)} done (section \"Runs\").", ""]
     if records:
-        commits: dict[str, list[str]] = {}
+        commits: dict[str, list[str]] = {}  # code version -> runs
+        made_at: dict[str, set[str]] = {}  # code version -> commits
         for n, r in records.items():
-            commits.setdefault(r["commit"][:10] + (" + uncommitted changes" if r["uncommitted_changes"] else ""), []).append(n)
+            code_id = code_version(r["commit"]) + (" + uncommitted changes" if r["uncommitted_changes"] else "")
+            commits.setdefault(code_id, []).append(n)
+            made_at.setdefault(code_id, set()).add(r["commit"][:10])
         hosts = sorted({f"{r['host']} ({r['cpus']} CPU cores)" for r in records.values()})
         torch = sorted({r["torch"] for r in records.values()})
         compute = sum(r["wall_s"] for r in records.values())
-        code = (f"all at commit {next(iter(commits))}: one consistent set of runs" if len(commits) == 1 else
-                "NOT one consistent set of runs: " + "; ".join(f"commit {c}: {', '.join(ns)}" for c, ns in commits.items()))
+        code = (f"src/, conf/ and the scripts identical for every run (commits {', '.join(sorted(next(iter(made_at.values()))))}): "
+                "one consistent set of runs" if len(commits) == 1 and "uncommitted" not in next(iter(commits)) else
+                "NOT one consistent set of runs: " + "; ".join(f"code {c} (commits {', '.join(sorted(made_at[c]))}): {', '.join(ns)}"
+                                                               for c, ns in commits.items()))
         lines += [f"Runs on {', '.join(hosts)}, torch {', '.join(torch)}, one torch thread per job; code {code}. "
                   f"Compute so far {compute / 3600:.1f} h (sum of the runs' wall times; two jobs at a time).", ""]
     else:

@@ -194,3 +194,21 @@ def test_execute_runs_in_waves_resumes_and_skips_what_lacks_its_inputs(tmp_path,
     assert "calibration.scale=2.5" in ran[-1][1] and "calibration.bias=-0.5" in ran[-1][1]
     ran.clear()
     assert R.execute(selected, runs, make_plan, 1) == [] and ran == []  # all done: nothing repeats
+
+
+def test_code_version_ignores_commits_outside_the_code_that_computes_numbers(tmp_path, monkeypatch):
+    def commit(path: str, text: str) -> str:
+        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / path).write_text(text)
+        subprocess.run(["git", "add", "-A"], cwd=tmp_path, check=True)
+        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", path], cwd=tmp_path, check=True)
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=tmp_path, capture_output=True, text=True).stdout.strip()
+
+    subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
+    monkeypatch.setattr(R, "ROOT", tmp_path)
+    for path in ("src/a.py", "conf/a.yaml", *R.SCRIPTS):
+        first = commit(path, "x")
+    readme = commit("README.md", "results")  # documentation and results only
+    driver = commit(R.SCRIPTS[0], "report code")  # the driver itself
+    changed = commit("src/a.py", "y")  # the code that computes numbers
+    assert R.code_version(first) == R.code_version(readme) == R.code_version(driver) != R.code_version(changed)
