@@ -193,7 +193,7 @@ def run_job(job: Job, runs: Path) -> float:
     folder = ROOT / runs
     folder.mkdir(parents=True, exist_ok=True)
     cmd = job.argv(sys.executable)
-    commit, changed = git("rev-parse", "HEAD"), bool(git("status", "--porcelain", "src", "conf", *SCRIPTS))
+    commit, changed = git("rev-parse", "HEAD"), bool(git("status", "--porcelain", "src", "conf", *SCRIPTS[1:]))  # as code_version
     start = time.time()
     with open(folder / f"{job.name}.log", "w") as log, (open(folder / f"{job.name}.txt", "w") if job.stdout else nullcontext(log)) as out:
         log.write(shlex.join(job.argv()) + f"\n# code: commit {commit}{' + uncommitted changes' if changed else ''}\n")
@@ -470,13 +470,14 @@ def targets(g: dict[str, Group], key: str) -> list[Verdict]:
             out.append(Verdict(title, None))
             continue
         d = diff(at(oracle, 1, key), at(oracle, 0, key))
-        frac = oracle_fraction(dp_gain, d.delta)
+        # a fraction of a gain within the spread says nothing: with several seeds the oracle's gain must be real
+        frac = oracle_fraction(dp_gain, d.delta) if d.gain else None
         per_seed = [oracle_fraction(main[s][1][key] - main[s][0][key], oracle[s][1][key] - oracle[s][0][key])
                     for s in oracle if family == "eval_oracle" and s in main]
         seeds = ("; per seed " + ", ".join("undefined" if f is None else f"{f:.0%}" for f in per_seed)) if len(per_seed) > 1 else ""
         numbers = (f"DP gain {dp_gain:+.1f} (main model, 0→1 DP curtain), oracle gain {d}: "
                    + (f"DP recovers {frac:.0%} of the oracle gain after one curtain{seeds}" if frac is not None
-                      else "the oracle gains nothing, so there is no gain to recover (undefined: NOT met)"))
+                      else "the oracle's gain is not real, so there is no gain to recover (undefined: NOT met)"))
         out.append(Verdict(title, frac is not None and frac >= 0.5, numbers, d.provisional))
     return out
 
