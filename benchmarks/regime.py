@@ -171,7 +171,12 @@ Each line changes one thing against the row above it and is measured on the 200 
    0.26 (`evidence_dp3_oracle_physical.txt`). Trained with the physical sheet too (`dp3_phys`):
    62.3 -> 59.6 (-2.7; R40 -2.4; with DP curtains +2.1): the physical sheet returns even fewer points on cars
    during DP training, so the detector learns even less from them (one seed). The feature change does not carry over to DP training (`dp3_one`: +1.7 with DP
-   curtains, -3.0 with oracle curtains): its training curtains rarely touch a car.
+   curtains, -3.0 with oracle curtains): its training curtains rarely touch a car. Nor does training under the
+   10 % noise preset (the claims study's `noise10_trained_s0`, which gains +3.1 from one DP curtain under
+   noise): with oracle curtains +1.0 without noise, -0.5 with it
+   (`runs/eval_noise10_trained_oracle_clean`, `runs/eval_noise10_trained_oracle`; `python -m lc_active.evaluate
+   +experiment=synthetic_noise10 planner=oracle ckpt_path=results/claims_v2/runs/noise10_trained_s0/checkpoints/last.ckpt
+   eval_curtains=3 callbacks=default [noise=null]`).
 8. **Where the targets stand.** Target 1 (oracle-trained, +10 at R11): +9.9 ± 0.5 over two seeds of
    `oracle3_one` (+9.5 and +10.3), +9.7 at twice the budget: at the target, not above it within the spread.
    Target 2 (DP-trained, +5): not met; -0.4 with the paper's band, best +2.8 (R40 +4.0) with the physical

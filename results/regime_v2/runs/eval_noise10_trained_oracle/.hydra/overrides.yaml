@@ -1,0 +1,5 @@
+- +experiment=synthetic_noise10
+- planner=oracle
+- ckpt_path=results/claims_v2/runs/noise10_trained_s0/checkpoints/last.ckpt
+- eval_curtains=3
+- callbacks=default
