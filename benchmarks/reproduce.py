@@ -67,12 +67,12 @@ TRAIN = {  # family -> overrides of python -m lc_active.train (seed, steps and r
     "oracle3": [MAIN, "planner=oracle", "task_name=synthetic_oracle3", "eval_curtains=3"],
 }
 ONE_SEED = ("noise10_trained", "oracle3")  # trained with the first of --seeds only
-# Minutes per run before it has run, on the 2-core machine with two jobs at once: results/regime.md's training
-# wall times at 1500 steps (dp3 15.4, oracle3 13.5, sb_only 10.2 min), plus the test sweep; one-curtain planners
-# between sb_only (K = 0) and dp3 (k ~ U{0..3}); evaluations and scripts from results/visibility.md (~35 s each).
-ESTIMATE_MIN = {"dp3": 17, "dp1": 12, **dict.fromkeys(BASELINES, 12), "sb_only": 11, "offline": 16, "noise10_trained": 17,
-                "oracle3": 14, "eval_oracle": 1.5, "eval_noise": 3, "calib": 1, "eval_visibility": 1.5, "diag_entropy": 2,
-                "diag_visibility": 2}
+# Minutes per run before it has run: the wall times measured by this study's first parts (2-core machine, 2-3
+# jobs at once, 1500 steps; dp3 11-15, sb_only 5.5, fixed_15 7, noise10_trained 12.5 min, evaluations ~1 min),
+# the rest by analogy (offline and oracle3 like dp3, one-curtain planners like fixed_15).
+ESTIMATE_MIN = {"dp3": 12, "dp1": 7, **dict.fromkeys(BASELINES, 7), "sb_only": 6, "offline": 12, "noise10_trained": 13,
+                "oracle3": 12, "eval_oracle": 1, "eval_noise": 2, "calib": 0.5, "eval_visibility": 1, "diag_entropy": 0.5,
+                "diag_visibility": 0.5}
 SCRIPTS = ("benchmarks/reproduce.py", "benchmarks/calibration.py", "benchmarks/curtain_diagnostics.py")  # code besides src/, conf/
 NOISE_COST = 5.0  # claim 6: noise "costs little" = less than this many points after 3 curtains (the earlier study's bar)
 
