@@ -375,6 +375,11 @@ def series(group: Group, ks, key: str) -> str:
     return " / ".join(fmt(at(group, k, key)) for k in ks)
 
 
+def step(main: Group, a: int, b: int, key: str) -> Diff | None:
+    """AP after ``b`` curtains against ``a`` over the seeds (``None`` while no run reaches ``b`` curtains)."""
+    return diff(at(main, b, key), at(main, a, key)) if at(main, b, key) else None
+
+
 def claim_planners(g: dict[str, Group], key: str, title: str) -> Verdict:
     dp = at(g["dp1"], 1, key)
     run = [b for b in BASELINES if at(g[b], 1, key)]
@@ -422,11 +427,9 @@ def claims(g: dict[str, Group], timing: list[dict[str, str]], key: str) -> list[
     else:
         out.append(Verdict(t1, None))
     t2 = "2. the 3-curtain model keeps improving up to 10 curtains"
-    if at(main, 10, key):
-        d = diff(at(main, 10, key), at(main, 3, key))
-        out.append(Verdict(t2, d.gain, f"{label(key)} after 3 / 10 curtains: {series(main, (3, 10), key)}; 3→10 {d}", d.provisional))
-    else:
-        out.append(Verdict(t2, None))
+    d = step(main, 3, 10, key)
+    out.append(Verdict(t2, d.gain, f"{label(key)} after 3 / 10 curtains: {series(main, (3, 10), key)}; 3→10 {d}", d.provisional)
+               if d else Verdict(t2, None))
     out.append(claim_planners(g, key, "3. DP placement beats every baseline (each trained and tested with its planner, one curtain)"))
     out.append(claim_below(g, "sb_only", key, "4. a single-beam-only model stays below the curtain model"))
     out.append(claim_below(g, "offline", key, "5. offline (frozen-weights) curtain generation collapses", half=True))
@@ -448,20 +451,15 @@ def targets(g: dict[str, Group], key: str) -> list[Verdict]:
     """The issue's targets, judged on ``key``."""
     main, out = g["dp3"], []
     t1 = "after one DP curtain, at least 10 points above 0 curtains (paper: +18.1)"
-    if at(main, 1, key):
-        d = diff(at(main, 1, key), at(main, 0, key))
-        out.append(Verdict(t1, d.delta >= 10, f"{series(main, (0, 1), key)}: 0→1 {d}; margin {d.delta - 10:+.1f}", d.provisional))
-    else:
-        out.append(Verdict(t1, None))
+    d = step(main, 0, 1, key)
+    out.append(Verdict(t1, d.delta >= 10, f"{series(main, (0, 1), key)}: 0→1 {d}; margin {d.delta - 10:+.1f}", d.provisional)
+               if d else Verdict(t1, None))
     t2 = "3 curtains above 1 (by more than twice the larger std)"
-    if at(main, 3, key):
-        d = diff(at(main, 3, key), at(main, 1, key))
-        out.append(Verdict(t2, d.gain, f"{series(main, (1, 3), key)}: 1→3 {d}", d.provisional))
-    else:
-        out.append(Verdict(t2, None))
+    d = step(main, 1, 3, key)
+    out.append(Verdict(t2, d.gain, f"{series(main, (1, 3), key)}: 1→3 {d}", d.provisional) if d else Verdict(t2, None))
     out.append(claim_planners(g, key, "DP above every baseline by more than twice the larger std"))
     out.append(claim_below(g, "sb_only", key, "the single-beam-only model below the 3-curtain model after 3 curtains"))
-    dp_gain = diff(at(main, 1, key), at(main, 0, key)).delta if at(main, 1, key) else None
+    dp_gain = d.delta if (d := step(main, 0, 1, key)) else None
     for family, what in (("eval_oracle", "oracle curtains on the same (DP-trained) models"),
                          ("oracle3", "the oracle-trained model with oracle curtains")):
         title = f"DP gain ≥ half the oracle's one-curtain gain, against {what}"
