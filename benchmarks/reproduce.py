@@ -337,6 +337,18 @@ def missed_reached(path: Path) -> tuple[int, int] | None:
     return None
 
 
+def subset_ap(path: Path) -> dict[str, list[tuple[float, float]]]:
+    """``{"seen" | "missed": [(R11, R40) after k = 0..3]}`` of the DP rows of a ``curtain_diagnostics.py``
+    printout: 3D AP@0.5 (moderate) on the cars the single beam saw, and on those in range it missed; ``{}`` if the
+    printout has no such rows (the script before it measured them)."""
+    out = {}
+    for line in path.read_text().splitlines():
+        parts = line.split()
+        if len(parts) > 3 and parts[0] == "dp" and parts[1] in ("seen", "missed"):
+            out[parts[1]] = [(float(a), float(b)) for a, b in re.findall(r"(\d+\.\d+)\s*/\s*(\d+\.\d+)", line)]
+    return out
+
+
 def diagnostics(jobs: dict[str, Job], runs: Path, family: str) -> dict[int, tuple[int, int]]:
     found = {j.seed: missed_reached(ROOT / runs / j.output) for j in jobs.values() if j.family == family and done(j, runs)}
     return {s: r for s, r in found.items() if r is not None}
@@ -585,7 +597,35 @@ def visibility_section(g: dict[str, Group], jobs: dict[str, Job], runs: Path) ->
         a, b = at(g["eval_visibility"], k, KEY), at(g["dp3"], k, KEY)
         if a and b:
             lines.append(f"- 3D AP@0.5 R11 after {k}, visibility − entropy: {diff(a, b)}; R40 {diff(at(g['eval_visibility'], k, KEY40), at(g['dp3'], k, KEY40))}")
-    return [*lines, ""]
+    return [*lines, "", *subset_section(jobs, runs)]
+
+
+def subset_section(jobs: dict[str, Job], runs: Path) -> list[str]:
+    """AP on the cars the single beam saw and on those it missed, per utility (the diagnostics runs)."""
+    per = {fam: {j.seed: subset_ap(ROOT / runs / j.output) for j in jobs.values() if j.family == fam and done(j, runs)}
+           for fam in ("diag_entropy", "diag_visibility")}
+    per = {fam: {s: v for s, v in seeds.items() if v} for fam, seeds in per.items()}
+
+    def values(fam: str, subset: str, k: int, r: int) -> list[float]:
+        return [v[subset][k][r] for v in per[fam].values() if len(v.get(subset, ())) > k]
+
+    lines = ["### AP on the cars the single beam saw, and on those it missed", "",
+             "3D AP@0.5 moderate R11 (R40) of the same diagnostics runs (DP planner, 200 test frames): *seen* counts only the cars "
+             "with a single-beam point, *missed* only the cars in range without one; every other car is ignored (KITTI's neutral "
+             "class: a detection on it is neither a true nor a false positive).", ""]
+    if not (per["diag_entropy"] and per["diag_visibility"]):
+        return [*lines, "Not measured yet (`diag_dp3_s*` runs of `benchmarks/curtain_diagnostics.py` with the AP table).", ""]
+    rows = [[f"{name}, {subset}", *(f"{fmt(values(fam, subset, k, 0))} ({fmt(values(fam, subset, k, 1))})" for k in range(4))]
+            for subset in ("seen", "missed") for name, fam in (("entropy", "diag_entropy"), ("visibility, calibrated", "diag_visibility"))]
+    lines += md_table(["utility, cars", *(f"k = {k}" for k in range(4))], rows)
+    losses = []
+    for subset in ("seen", "missed"):
+        for k in (1, 2, 3):
+            r11, r40 = (diff(values("diag_visibility", subset, k, r), values("diag_entropy", subset, k, r)) for r in (0, 1))
+            lines.append(f"- {subset} cars, after {k}, visibility − entropy: {r11}; R40 {r40}")
+            losses += [f"{subset} cars after {k} ({name})" for name, d in (("R11", r11), ("R40", r40)) if d.loss]
+    verdict = "real losses: " + ", ".join(losses) if losses else "no real loss on the seen or the missed cars after 1, 2 or 3 curtains (R11 and R40)"
+    return [*lines, f"- Visibility against entropy: {verdict}.", ""]
 
 
 def runs_section(jobs: dict[str, Job], runs: Path, command: str) -> list[str]:

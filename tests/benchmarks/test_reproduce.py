@@ -87,7 +87,12 @@ def fake_study(runs: Path) -> dict:
                 (runs / j.output).with_suffix(".md").write_text(SWEEP_MD)
         elif j.family.startswith("diag"):
             reached = {"diag_entropy": 28, "diag_visibility": 39}[j.family] + j.seed
-            (runs / j.output).write_text(f"200 test frames\nplanner  returns\ndp  838  14.1%  77.8%  45.2%  13.5%  {reached}/207\n")
+            seen = [60.0, 62.0, 61.0, 60.0] if j.family == "diag_entropy" else [60.0, 62.0, 61.0, 57.0]  # visibility: -3 after 3
+            missed = [10.0 + 5 * k + (5 * k if j.family == "diag_visibility" else 0) + E[j.seed] for k in range(4)]
+            table = "".join(f"dp  {subset}  400  {' '.join(f'{v:8.1f} /{v - 1:5.1f}' for v in aps)}\n"
+                            for subset, aps in (("seen", [v + E[j.seed] for v in seen]), ("missed", missed)))
+            (runs / j.output).write_text(f"200 test frames\nplanner  returns\ndp  838  14.1%  77.8%  45.2%  13.5%  {reached}/207\n\n"
+                                         f"3D AP@0.5 ...\nplanner  cars  moderate  k=0\n{table}")
         finish(runs, j)
     timing = ["planner,curtains,total_s,ci95_s", *(f"dp,{k},{0.03 * (k + 1):.3f},0.001" for k in range(4)),
               *(f"random,{k},1.0,0.001" for k in range(4))]
@@ -119,6 +124,10 @@ def test_claims_and_targets_on_a_fake_runs_folder(tmp_path):
     assert "| 1 | 62.0 ± 0.5 | " in text  # the main table, mean ± std over the three seeds
     assert "they differ on: after one DP curtain, at least 10 points" in text
     assert "14.0 ± 0.5 % (87 / 621)" in text  # entropy: 28 + 29 + 30 of 3 x 207 missed cars
+    # AP on the seen / missed cars: visibility loses 3 on the seen cars after 3 (> 2 x 0.5), gains 5 k on the missed
+    assert "| visibility, calibrated, missed | 10.0 ± 0.5 (9.0 ± 0.5) | 20.0 ± 0.5 (19.0 ± 0.5) |" in text
+    assert "- seen cars, after 3, visibility − entropy: -3.0 (2 × larger std = 1.0: real by 2.0)" in text
+    assert "real losses: seen cars after 3 (R11), seen cars after 3 (R40)." in text
     assert (out / "ap_vs_curtains.png").exists()
 
     finish(runs, jobs["dp3_s2"], commit="b" * 40)
