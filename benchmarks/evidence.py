@@ -1,17 +1,18 @@
 """Do curtain returns act as evidence? Recall of easy cars and false positives, before and after curtains.
 
-    python benchmarks/evidence.py --ckpt CKPT_OR_SHIPPED_NAME [--planner oracle] [--frames 80] [overrides ...]
+    python benchmarks/evidence.py --ckpt CKPT_OR_SHIPPED_NAME [--planner oracle] [--curtains 1] [--frames 80] [overrides ...]
 
 For the first test frames (the configured data, default the synthetic main job), runs the loop with the
-checkpoint's detector for one curtain of ``--planner`` and prints, after 0 and 1 curtains: the share of the
+checkpoint's detector for ``--curtains`` curtains of ``--planner`` and prints, after 0..K curtains: the share of the
 *easy* GT cars (unoccluded, 2D box >= 40 px at native resolution) found by a detection at BEV IoU >= 0.5 and
 at any overlap (>= 0.1), detections per frame, "loose" boxes per frame (on a GT car at BEV IoU 0.1-0.5: a false
 positive at IoU 0.5, or a second box on the car), and false positives per frame (score >= 0.5, no overlap with any
 GT Car), split by whether they lie on another labelled object (Van, Truck, Pedestrian, DontCare) or on
-unlabelled structure (walls, medians, poles, trees, the ground). Then, for the GT cars in the detector's range,
+unlabelled structure (walls, medians, poles, trees, the ground), with the mean number of single-beam points and of
+curtain returns inside the latter (box grown by 0.3 m) and their mean score. Then, for the GT cars in the detector's range,
 split into those the curtain reached (at least one of its returns inside the box grown by 0.3 m) and those it
 missed, and by whether they count at moderate (2D height >= 25 px at native resolution, occlusion <= 1,
-truncation <= 0.3): the share found (a detection at BEV IoU >= 0.5) before and after the curtain, and the mean
+truncation <= 0.3): the share found (a detection at BEV IoU >= 0.5) before and after the curtains, and the mean
 score of the best such detection (0 when none). If curtain returns on a car are evidence of that car, the
 reached cars' share and score rise.
 """
@@ -44,6 +45,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--ckpt", required=True)
     parser.add_argument("--planner", default="oracle")
+    parser.add_argument("--curtains", type=int, default=1)
     parser.add_argument("--frames", type=int, default=80)
     parser.add_argument("overrides", nargs="*", default=["+experiment=synthetic_3curtains"])
     args = parser.parse_args()
@@ -53,7 +55,9 @@ def main() -> None:
     loop = datamodule.loop
     planner = make_planner(compose_config([*args.overrides, f"planner={args.planner}"], Path("/tmp/evidence")).planner, loop.device_model)
     n = min(args.frames, len(dataset))
-    rows = [dict(easy=0, found=0, touched=0, dets=0, loose=0, fp_labelled=0, fp_other=0) for _ in range(2)]
+    K = args.curtains
+    rows = [dict(easy=0, found=0, touched=0, dets=0, loose=0, fp_labelled=0, fp_other=0, fp_lidar=0, fp_returns=0, fp_score=0.0)
+            for _ in range(K + 1)]
     # the cars in range the curtain reached (>= 1 of its returns in the box grown by 0.3 m) and those it missed:
     # found (a detection at BEV IoU >= 0.5) after 0 and after 1 curtain
     lo, hi = detector.voxelizer.point_cloud_range[:3], detector.voxelizer.point_cloud_range[3:]
@@ -61,12 +65,12 @@ def main() -> None:
     # per group: cars, found before, found after, summed best score before / after (0 when not found)
     for start in range(0, n, 4):
         scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, n))])
-        steps = loop.run(detector, scenes.depth, scenes.camera, 1, planner=planner, generator=torch.Generator().manual_seed(0), scenes=scenes)
+        steps = loop.run(detector, scenes.depth, scenes.camera, K, planner=planner, generator=torch.Generator().manual_seed(0), scenes=scenes)
         for b in range(len(scenes)):
             car = torch.tensor([name == "Car" for name in scenes.names[b]], dtype=torch.bool)
             gt = scenes.boxes[b][car]
             gt = gt[((gt[:, :3] >= torch.tensor(lo)) & (gt[:, :3] <= torch.tensor(hi))).all(1)]
-            returns = steps[1].points[steps[0].points.shape[0]:]
+            returns = steps[K].points[steps[0].points.shape[0]:]  # the loop appends every curtain's returns
             returns = returns[returns[:, 0] == b, 1:4]
             in_range = ((scenes.boxes[b][:, :3] >= torch.tensor(lo)) & (scenes.boxes[b][:, :3] <= torch.tensor(hi))).all(1)
             keep = car & in_range
@@ -74,7 +78,7 @@ def main() -> None:
             moderate = (height >= 25) & (scenes.occluded[b][keep] <= 1) & (scenes.truncated[b][keep] <= 0.3)
             hit = points_in_boxes(returns.double(), gt.double(), 0.3).any(0) if len(gt) else torch.zeros(0, dtype=torch.bool)
             found, score = [], []
-            for k in (0, 1):
+            for k in (0, K):
                 dets = steps[k].detections[b]
                 if len(gt) and len(dets["boxes"]):
                     iou = bev_iou(gt.double(), dets["boxes"].double())  # (M, D)
@@ -92,6 +96,7 @@ def main() -> None:
                     row[2] += int((found[1] & sel).sum())
                     row[3] += float(score[0][sel].sum())
                     row[4] += float(score[1][sel].sum())
+        n_lidar = steps[0].points.shape[0]
         for k, step in enumerate(steps):
             for b in range(len(scenes)):
                 car = torch.tensor([name == "Car" for name in scenes.names[b]], dtype=torch.bool)
@@ -111,15 +116,24 @@ def main() -> None:
                 r["loose"] += int(((on_car >= 0.1) & (on_car < 0.5)).sum())  # on a car, but below IoU 0.5: a FP at 0.5
                 r["fp_labelled"] += int((fp & on_labelled).sum())
                 r["fp_other"] += int((fp & ~on_labelled).sum())
-    print(f"{n} test frames, detector {args.ckpt}, curtain by {args.planner}")
+                cloud = step.points[:, 1:4].double()
+                inside = points_in_boxes(cloud[step.points[:, 0] == b], boxes[fp & ~on_labelled].double(), 0.3)  # (P, F)
+                is_lidar = torch.arange(len(step.points))[step.points[:, 0] == b] < n_lidar  # the loop appends returns
+                r["fp_lidar"] += int(inside[is_lidar].sum())
+                r["fp_returns"] += int(inside[~is_lidar].sum())
+                r["fp_score"] += float(scores[fp & ~on_labelled].sum())
+    print(f"{n} test frames, detector {args.ckpt}, {K} curtain(s) by {args.planner}")
     print(f"{'curtains':>8}{'easy cars':>10}{'found IoU>=0.5':>16}{'any overlap':>13}{'dets/frame':>12}"
-          f"{'loose boxes/frame':>19}{'FP/frame on labelled':>22}{'FP/frame elsewhere':>20}")
+          f"{'loose boxes/frame':>19}{'FP/frame on labelled':>22}{'FP/frame elsewhere':>20}"
+          f"{'  (its LiDAR pts, returns, score)':>34}")
     for k, r in enumerate(rows):
         print(f"{k:>8}{r['easy']:>10}{r['found'] / max(r['easy'], 1):>16.1%}{r['touched'] / max(r['easy'], 1):>13.1%}"
-              f"{r['dets'] / n:>12.2f}{r['loose'] / n:>19.2f}{r['fp_labelled'] / n:>22.2f}{r['fp_other'] / n:>20.2f}")
+              f"{r['dets'] / n:>12.2f}{r['loose'] / n:>19.2f}{r['fp_labelled'] / n:>22.2f}{r['fp_other'] / n:>20.2f}"
+              f"{r['fp_lidar'] / max(r['fp_other'], 1):>14.1f}{r['fp_returns'] / max(r['fp_other'], 1):>10.1f}"
+              f"{r['fp_score'] / max(r['fp_other'], 1):>10.2f}")
 
 
-    print(f"\n{'cars in range, curtain':<30}{'cars':>6}{'found before':>14}{'found after 1 curtain':>23}"
+    print(f"\n{'cars in range, curtains':<30}{'cars':>6}{'found before':>14}{f'found after {K} curtain(s)':>23}"
           f"{'mean score before':>19}{'after':>7}")
     for key, (cars, before, after, s0, s1) in reach.items():
         c = max(cars, 1)
