@@ -1,4 +1,0 @@
-- +experiment=synthetic_3curtains
-- seed=1
-- trainer.max_steps=3000
-- eval_curtains=3
