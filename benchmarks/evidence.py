@@ -1,15 +1,18 @@
 """Do curtain returns act as evidence? Recall of easy cars and false positives, before and after curtains.
 
-    python benchmarks/evidence.py --ckpt CKPT_OR_SHIPPED_NAME [--planner oracle] [--curtains 1] [--frames 80] [overrides ...]
+    python benchmarks/evidence.py --ckpt CKPT_OR_SHIPPED_NAME [--planner oracle] [--curtains 1] [--frames 80] [--split test]
+                                  [overrides ...]
 
-For the first test frames (the configured data, default the synthetic main job), runs the loop with the
+For the first frames of ``--split`` (the held-out test world; ``train`` / ``val``: the worlds the detector trained
+and was validated on) of the configured data, default the synthetic main job), runs the loop with the
 checkpoint's detector for ``--curtains`` curtains of ``--planner`` and prints, after 0..K curtains: the share of the
 *easy* GT cars (unoccluded, 2D box >= 40 px at native resolution) found by a detection at BEV IoU >= 0.5 and
 at any overlap (>= 0.1), detections per frame, "loose" boxes per frame (on a GT car at BEV IoU 0.1-0.5: a false
 positive at IoU 0.5, or a second box on the car), and false positives per frame (score >= 0.5, no overlap with any
 GT Car), split by whether they lie on another labelled object (Van, Truck, Pedestrian, DontCare) or on
 unlabelled structure (walls, medians, poles, trees, the ground), with the mean number of single-beam points and of
-curtain returns inside the latter (box grown by 0.3 m) and their mean score. Then, for the GT cars in the detector's range,
+curtain returns inside the latter (box grown by 0.3 m), the share of them with no point at all, and their mean
+score. Then, for the GT cars in the detector's range,
 split into those the curtain reached (at least one of its returns inside the box grown by 0.3 m) and those it
 missed, and by whether they count at moderate (2D height >= 25 px at native resolution, occlusion <= 1,
 truncation <= 0.3): the share found (a detection at BEV IoU >= 0.5) before and after the curtains, and the mean
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import types
 from pathlib import Path
 
 import torch
@@ -41,22 +45,36 @@ def best_overlap(a: torch.Tensor, b: torch.Tensor, dim: int) -> torch.Tensor:
     return bev_iou(a.double(), b.double()).amax(dim)
 
 
+def batch_statistics(detector: torch.nn.Module) -> None:
+    """Keep every BatchNorm layer of ``detector`` in training mode (the loop sets the detector to eval mode) with
+    momentum 0, so it normalises with the current batch's statistics and leaves its running ones untouched."""
+    for m in detector.modules():
+        if isinstance(m, torch.nn.modules.batchnorm._BatchNorm):
+            m.momentum = 0.0
+            m.train = types.MethodType(lambda self, mode=True: torch.nn.Module.train(self, True), m)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--ckpt", required=True)
     parser.add_argument("--planner", default="oracle")
     parser.add_argument("--curtains", type=int, default=1)
     parser.add_argument("--frames", type=int, default=80)
+    parser.add_argument("--split", default="test", choices=("train", "val", "test"))
+    parser.add_argument("--bn-batch-stats", action="store_true",
+                        help="diagnostic: BatchNorm normalises with each evaluated batch's statistics (4 frames), not the running ones")
     parser.add_argument("overrides", nargs="*", default=["+experiment=synthetic_3curtains"])
     args = parser.parse_args()
     torch.set_num_threads(1)
     _, datamodule, detector = trained_loop(args.overrides, args.ckpt, "/tmp/evidence")
-    dataset = datamodule.scenes.dataset("test")
+    if args.bn_batch_stats:
+        batch_statistics(detector)
+    dataset = datamodule.scenes.dataset(args.split)
     loop = datamodule.loop
     planner = make_planner(compose_config([*args.overrides, f"planner={args.planner}"], Path("/tmp/evidence")).planner, loop.device_model)
     n = min(args.frames, len(dataset))
     K = args.curtains
-    rows = [dict(easy=0, found=0, touched=0, dets=0, loose=0, fp_labelled=0, fp_other=0, fp_lidar=0, fp_returns=0, fp_score=0.0)
+    rows = [dict(easy=0, found=0, touched=0, dets=0, loose=0, fp_labelled=0, fp_other=0, fp_lidar=0, fp_returns=0, fp_empty=0, fp_score=0.0)
             for _ in range(K + 1)]
     # the cars in range the curtain reached (>= 1 of its returns in the box grown by 0.3 m) and those it missed:
     # found (a detection at BEV IoU >= 0.5) after 0 and after 1 curtain
@@ -121,16 +139,17 @@ def main() -> None:
                 is_lidar = torch.arange(len(step.points))[step.points[:, 0] == b] < n_lidar  # the loop appends returns
                 r["fp_lidar"] += int(inside[is_lidar].sum())
                 r["fp_returns"] += int(inside[~is_lidar].sum())
+                r["fp_empty"] += int((~inside.any(0)).sum())
                 r["fp_score"] += float(scores[fp & ~on_labelled].sum())
-    print(f"{n} test frames, detector {args.ckpt}, {K} curtain(s) by {args.planner}")
+    print(f"{n} {args.split} frames, detector {args.ckpt}, {K} curtain(s) by {args.planner}")
     print(f"{'curtains':>8}{'easy cars':>10}{'found IoU>=0.5':>16}{'any overlap':>13}{'dets/frame':>12}"
           f"{'loose boxes/frame':>19}{'FP/frame on labelled':>22}{'FP/frame elsewhere':>20}"
-          f"{'  (its LiDAR pts, returns, score)':>34}")
+          f"{'  (its LiDAR pts, returns, empty, score)':>41}")
     for k, r in enumerate(rows):
         print(f"{k:>8}{r['easy']:>10}{r['found'] / max(r['easy'], 1):>16.1%}{r['touched'] / max(r['easy'], 1):>13.1%}"
               f"{r['dets'] / n:>12.2f}{r['loose'] / n:>19.2f}{r['fp_labelled'] / n:>22.2f}{r['fp_other'] / n:>20.2f}"
               f"{r['fp_lidar'] / max(r['fp_other'], 1):>14.1f}{r['fp_returns'] / max(r['fp_other'], 1):>10.1f}"
-              f"{r['fp_score'] / max(r['fp_other'], 1):>10.2f}")
+              f"{r['fp_empty'] / max(r['fp_other'], 1):>7.0%}{r['fp_score'] / max(r['fp_other'], 1):>10.2f}")
 
 
     print(f"\n{'cars in range, curtains':<30}{'cars':>6}{'found before':>14}{f'found after {K} curtain(s)':>23}"

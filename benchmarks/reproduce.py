@@ -1,7 +1,7 @@
 """The paper's claims in the new regime (``results/regime.md``), with seeds: trains, evaluates, writes the report.
 
     python benchmarks/reproduce.py [--out results/claims_v2] [--jobs 2] [--steps 1500] [--main-seeds 0 1 2]
-                                   [--seeds 0 1] [--only NAME_OR_FAMILY ...] [--report-only] [--compare DIR]
+                                   [--seeds 0 1] [--only NAME_OR_FAMILY ...] [--report-only] [--compare DIR] [--publish]
 
 Every run uses the real entry points (``python -m lc_active.train`` / ``lc_active.evaluate``) or a benchmark
 script, with one torch thread per job (``OMP_NUM_THREADS=1``: several single-thread jobs use a 2-core machine
@@ -24,8 +24,10 @@ A run whose output exists beside its record ``<name>.run.json`` (wall time, comm
 finishes) is not repeated, so the study runs in parts (``--only`` run names or families, e.g. ``--only dp3``)
 over several sessions; a run that stopped half-way has no record and starts again. Each report
 (``<out>/report.md``, ``<out>/ap_vs_curtains.png``) is written from the finished runs, lists the remaining
-ones with their commands and marks every missing number "not run yet"; ``--report-only`` only writes it.
-AP is measured as in ``results/regime.md``. A difference is called real only when it exceeds twice the larger
+ones with their commands and marks every missing number "not run yet"; ``--report-only`` only writes it;
+``--publish`` also writes it to ``results/report.md``. A fresh clone ships the finished runs of
+``results/claims_v2``, so re-running the whole study there takes a new folder, compared with the shipped one:
+``--out results/claims_v2_rerun --compare results/claims_v2``. AP is measured as in ``results/regime.md``. A difference is called real only when it exceeds twice the larger
 of the two standard deviations over seeds.
 """
 
@@ -73,6 +75,7 @@ ONE_SEED = ("noise10_trained", "oracle3")  # trained with the first of --seeds o
 ESTIMATE_MIN = {"dp3": 12, "dp1": 7, **dict.fromkeys(BASELINES, 7), "sb_only": 6, "offline": 12, "noise10_trained": 13,
                 "oracle3": 12, "eval_oracle": 1, "eval_noise": 2, "calib": 0.5, "eval_visibility": 1, "diag_entropy": 0.5,
                 "diag_visibility": 0.5}
+PUBLISHED = ROOT / "results" / "report.md"  # the study of record's report, linked from the README
 SCRIPTS = ("benchmarks/reproduce.py", "benchmarks/calibration.py", "benchmarks/curtain_diagnostics.py")  # code besides src/, conf/
 NOISE_COST = 5.0  # claim 6: noise "costs little" = less than this many points after 3 curtains (the earlier study's bar)
 
@@ -745,6 +748,7 @@ def main() -> None:
     parser.add_argument("--only", nargs="+", help="only these runs (names or families)")
     parser.add_argument("--report-only", action="store_true")
     parser.add_argument("--compare", type=Path, help="an earlier study's --out folder to compare the finished runs with")
+    parser.add_argument("--publish", action="store_true", help="also write the report to results/report.md (the README's link)")
     args = parser.parse_args()
     out = args.out.resolve()
     runs = (out / "runs").relative_to(ROOT) if out.is_relative_to(ROOT) else out / "runs"
@@ -759,6 +763,9 @@ def main() -> None:
     out.mkdir(parents=True, exist_ok=True)
     text = report(out, make_plan(), runs, args.steps, command, args.compare and args.compare.resolve())
     (out / "report.md").write_text(text)
+    if args.publish:
+        figure = os.path.relpath(out / "ap_vs_curtains.png", PUBLISHED.parent)
+        PUBLISHED.write_text(text.replace("](ap_vs_curtains.png)", f"]({figure})"))
     print(text)
     print(f"Report: {out / 'report.md'}\nThe whole study (resumes where it stopped): {command}\n"
           f"One part: {command} --only dp3_s0   (run names or families)\nThe report alone: {command} --report-only")
