@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import hashlib
 import json
 import math
 import os
@@ -178,12 +179,21 @@ def git(*args: str) -> str:
     return subprocess.run(["git", *args], capture_output=True, text=True, cwd=ROOT).stdout.strip()
 
 
-def code_version(commit: str) -> str:
-    """What the numbers depend on at ``commit``: the git object ids of src/, conf/ and the scripts that compute
-    numbers (``SCRIPTS`` but this driver, whose report code may change between parts of the study), 12 hex
-    digits. Runs at commits that differ only elsewhere (README, results, other benchmarks) share it."""
-    ids = [git("rev-parse", f"{commit}:{path}") for path in ("src", "conf", *SCRIPTS[1:])]
-    return "".join(ids)[:12] if all(ids) else commit[:12]
+def code_paths(script: str) -> tuple[str, ...]:
+    """What a run of ``script`` computes its numbers with: src/, conf/ and, for a benchmark script, that script
+    (not this driver, whose report code may change between parts of the study)."""
+    return ("src", "conf", *((script,) if script in SCRIPTS[1:] else ()))
+
+
+def code_version(commit: str, script: str = "lc_active.train") -> str:
+    """The version of ``code_paths(script)`` at ``commit``: ``<src and conf>`` or ``<src and conf>+<script>``, each
+    12 hex digits of a hash of the git object ids. Commits that differ only elsewhere (README, results, the driver,
+    other scripts) share it, so a run of one script is not set apart by a later change to another."""
+    ids = [git("rev-parse", f"{commit}:{path}") for path in code_paths(script)]
+    if not all(ids):
+        return commit[:12]
+    digest = lambda words: hashlib.sha1(" ".join(words).encode()).hexdigest()[:12]  # noqa: E731
+    return digest(ids[:2]) + (f"+{digest(ids[2:])}" if ids[2:] else "")
 
 
 def done(job: Job, runs: Path) -> bool:
@@ -196,7 +206,7 @@ def run_job(job: Job, runs: Path) -> float:
     folder = ROOT / runs
     folder.mkdir(parents=True, exist_ok=True)
     cmd = job.argv(sys.executable)
-    commit, changed = git("rev-parse", "HEAD"), bool(git("status", "--porcelain", "src", "conf", *SCRIPTS[1:]))  # as code_version
+    commit, changed = git("rev-parse", "HEAD"), bool(git("status", "--porcelain", *code_paths(job.script)))
     start = time.time()
     with open(folder / f"{job.name}.log", "w") as log, (open(folder / f"{job.name}.txt", "w") if job.stdout else nullcontext(log)) as out:
         log.write(shlex.join(job.argv()) + f"\n# code: commit {commit}{' + uncommitted changes' if changed else ''}\n")
@@ -522,14 +532,19 @@ def header(jobs: dict[str, Job], runs: Path, steps: int, command: str) -> list[s
         commits: dict[str, list[str]] = {}  # code version -> runs
         made_at: dict[str, set[str]] = {}  # code version -> commits
         for n, r in records.items():
-            code_id = code_version(r["commit"]) + (" + uncommitted changes" if r["uncommitted_changes"] else "")
+            code_id = code_version(r["commit"], jobs[n].script) + (" + uncommitted changes" if r["uncommitted_changes"] else "")
             commits.setdefault(code_id, []).append(n)
             made_at.setdefault(code_id, set()).add(r["commit"][:10])
         hosts = sorted({f"{r['host']} ({r['cpus']} CPU cores)" for r in records.values()})
         torch = sorted({r["torch"] for r in records.values()})
         compute = sum(r["wall_s"] for r in records.values())
-        code = (f"src/, conf/ and the scripts identical for every run (commits {', '.join(sorted(next(iter(made_at.values()))))}): "
-                "one consistent set of runs" if len(commits) == 1 and "uncommitted" not in next(iter(commits)) else
+        scripts = {jobs[n].script for n in records}
+        consistent = (len({c.split("+")[0] for c in commits}) == 1 and len(commits) <= len(scripts)
+                      and not any("uncommitted" in c for c in commits)
+                      and all(len({c for c, ns in commits.items() if any(jobs[n].script == sc for n in ns)}) == 1 for sc in scripts))
+        all_commits = sorted(set().union(*made_at.values()))
+        code = (f"src/, conf/ identical for every run, and each script identical for all its runs (commits "
+                f"{', '.join(all_commits)}): one consistent set of runs" if consistent else
                 "NOT one consistent set of runs: " + "; ".join(f"code {c} (commits {', '.join(sorted(made_at[c]))}): {', '.join(ns)}"
                                                                for c, ns in commits.items()))
         lines += [f"Runs on {', '.join(hosts)}, torch {', '.join(torch)}, one torch thread per job; code {code}. "

@@ -100,7 +100,7 @@ def fake_study(runs: Path) -> dict:
     return jobs
 
 
-def test_claims_and_targets_on_a_fake_runs_folder(tmp_path):
+def test_claims_and_targets_on_a_fake_runs_folder(tmp_path, monkeypatch):
     runs = tmp_path / "runs"
     jobs = fake_study(runs)
     g = R.groups(jobs, runs)
@@ -130,6 +130,8 @@ def test_claims_and_targets_on_a_fake_runs_folder(tmp_path):
     assert "real losses: seen cars after 3 (R11), seen cars after 3 (R40)." in text
     assert (out / "ap_vs_curtains.png").exists()
 
+    monkeypatch.setattr(R, "code_version", lambda commit, script="lc_active.train": commit[:1] + ("+d" if "diag" in script else ""))
+    assert "one consistent set of runs" in R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
     finish(runs, jobs["dp3_s2"], commit="b" * 40)
     assert "NOT one consistent set of runs" in R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
 
@@ -221,3 +223,9 @@ def test_code_version_ignores_commits_outside_the_code_that_computes_numbers(tmp
     driver = commit(R.SCRIPTS[0], "report code")  # the driver itself
     changed = commit("src/a.py", "y")  # the code that computes numbers
     assert R.code_version(first) == R.code_version(readme) == R.code_version(driver) != R.code_version(changed)
+    diag = "benchmarks/curtain_diagnostics.py"
+    script = commit(diag, "a new table")  # one script: its runs change, the trainings' do not
+    assert R.code_version(script) == R.code_version(changed) and R.code_version(script, diag) != R.code_version(changed, diag)
+    assert R.code_version(script, diag).split("+")[0] == R.code_version(script)
+    config = commit("conf/a.yaml", "y")  # conf/ counts as much as src/
+    assert R.code_version(config) != R.code_version(script)
