@@ -8,7 +8,12 @@ e.g. another utility, plus any Hydra overrides, e.g. another data root), runs th
 detector for 3 curtains with each planner and prints: curtain returns per curtain, the fraction of returns inside a GT car box (grown by
 0.3 m), the fraction of GT cars (within the detector range) with at least one single-beam point, with at
 least one curtain return, and of the cars without single-beam points the fraction that a curtain reaches.
-Used by the reproduction report's investigations.
+Then, per planner, 3D AP@0.5 (moderate, R11 and R40) after 0..3 curtains on two disjoint sets of cars: those
+the single beam saw (at least one of its points in the box grown by 0.3 m; every other car is ignored) and
+those in range it missed (no such point; every other car is ignored). An ignored car is KITTI's neutral class
+(``Van`` for ``Car``): a detection on it is neither a true nor a false positive. So a utility that reaches more
+missed cars is judged on them, and on whether it loses on the cars the first look already had.
+Used by the reproduction report's investigations and its visibility section.
 """
 
 from __future__ import annotations
@@ -17,18 +22,30 @@ import argparse
 import sys
 from pathlib import Path
 
+import numpy as np
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from conftest import compose_config  # noqa: E402
 
+from lc_active.callbacks.sweep import kitti_records  # noqa: E402
 from lc_active.data.scene import collate_scenes  # noqa: E402
+from lc_active.evaluation.kitti import counted_gt, evaluate  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
 from lc_active.pretrained import resolve_checkpoint  # noqa: E402
 from lc_active.train import build  # noqa: E402
 
 PLANNERS = ("oracle", "dp", "fixed_15", "random", "frontoparallel_uncertainty", "greedy_minvel")
+SUBSETS = ("seen", "missed")  # the cars with a single-beam point / the cars in range without one
+KEY = "3d/moderate/iou0.5"
+
+
+def only(gt: dict[str, np.ndarray], keep: np.ndarray) -> dict[str, np.ndarray]:
+    """``gt`` (a KITTI GT annotation) with the cars outside ``keep`` (G,) bool relabelled as the neutral class."""
+    names = gt["name"].copy()
+    names[(names == "Car") & ~keep] = "Van"
+    return {**gt, "name": names}
 
 
 def main() -> None:
@@ -51,18 +68,22 @@ def main() -> None:
           f"(utility {loop.utility}, calibration {loop.calibration})")
     print(f"{'planner':<28}{'returns/curtain':>16}{'on GT cars':>12}{'cars w/ LiDAR pt':>18}{'cars w/ curtain pt':>20}"
           f"{'of those w/o LiDAR pt':>23}{'(reached/cars)':>16}")
+    aps = {}  # planner -> subset -> (moderate cars, [AP dict after k = 0..3])
     for name in args.planners:
         planner = make_planner(compose_config([f"planner={name}"], Path("/tmp/curtain_diagnostics")).planner, loop.device_model)
         n_ret = n_on = cars = cars_lidar = cars_curtain = hidden = hidden_reached = 0
+        gts = {subset: [] for subset in SUBSETS}
+        dts: list[list[dict]] = []  # per frame, the detections after 0..3 curtains
         gen = torch.Generator().manual_seed(0)
         for start in range(0, args.frames, 4):
             scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, args.frames))])
-            steps = loop.run(module.detector, scenes.depth, scenes.camera, 3, detect_every_step=False, planner=planner, generator=gen, scenes=scenes)
+            steps = loop.run(module.detector, scenes.depth, scenes.camera, 3, planner=planner, generator=gen, scenes=scenes)
             first, last = steps[0].points, steps[-1].points  # the loop appends returns: last = first + curtains
+            records = kitti_records(scenes, steps)
             for b in range(len(scenes)):
                 car = torch.tensor([n == "Car" for n in scenes.names[b]], dtype=torch.bool)
+                car &= ((scenes.boxes[b][:, :3] >= lo) & (scenes.boxes[b][:, :3] <= hi)).all(1)  # cars in range
                 boxes = scenes.boxes[b][car]
-                boxes = boxes[((boxes[:, :3] >= lo) & (boxes[:, :3] <= hi)).all(1)]
                 lidar, fused = first[first[:, 0] == b], last[last[:, 0] == b]
                 in_lidar, in_fused = points_in_boxes(lidar[:, 1:4], boxes, 0.3), points_in_boxes(fused[:, 1:4], boxes, 0.3)  # (P, M), boxes grown by 0.3 m
                 n_ret += len(fused) - len(lidar)
@@ -73,9 +94,23 @@ def main() -> None:
                 cars_curtain += int(reached.sum())
                 hidden += int((~seen).sum())
                 hidden_reached += int((reached & ~seen).sum())
+                gt, per_step = records[b][1]
+                for subset, keep in zip(SUBSETS, (seen, ~seen)):
+                    mask = np.zeros(len(car), dtype=bool)
+                    mask[car.numpy()] = keep.numpy()
+                    gts[subset].append(only(gt, mask))
+                dts.append(per_step)
         curtains = 3 * args.frames
         print(f"{name:<28}{n_ret / curtains:>16.0f}{n_on / max(n_ret, 1):>12.1%}{cars_lidar / max(cars, 1):>18.1%}"
               f"{cars_curtain / max(cars, 1):>20.1%}{hidden_reached / max(hidden, 1):>23.1%}{f'{hidden_reached}/{hidden}':>16}")
+        aps[name] = {subset: (counted_gt(gts[subset])["moderate"], [evaluate(gts[subset], [d[k] for d in dts]) for k in range(4)])
+                     for subset in SUBSETS}
+    print(f"\n3D AP@0.5 moderate, R11 / R40, after 0..3 curtains, on the cars the single beam saw (seen) and on the cars in range "
+          "it missed (missed); every other car ignored")
+    print(f"{'planner':<28}{'cars':>8}{'moderate':>10}" + "".join(f"{f'k={k}':>14}" for k in range(4)))
+    for name, by_subset in aps.items():
+        for subset, (moderate, per_k) in by_subset.items():
+            print(f"{name:<28}{subset:>8}{moderate:>10}" + "".join(f"{r[KEY + '/R11']:>8.1f} /{r[KEY + '/R40']:>5.1f}" for r in per_k))
 
 
 if __name__ == "__main__":
