@@ -75,9 +75,11 @@ ONE_SEED = ("noise10_trained", "oracle3")  # trained with the first of --seeds o
 # the rest by analogy (offline and oracle3 like dp3, one-curtain planners like fixed_15).
 ESTIMATE_MIN = {"dp3": 12, "dp1": 7, **dict.fromkeys(BASELINES, 7), "sb_only": 6, "offline": 12, "noise10_trained": 13,
                 "oracle3": 12, "eval_oracle": 1, "eval_noise": 2, "calib": 0.5, "eval_visibility": 1, "diag_entropy": 0.5,
-                "diag_visibility": 0.5}
+                "diag_visibility": 0.5, "bn_population": 1.5}
+ESTIMATE_MIN.update({f"popbn_{f}": 3 if f == "dp3" else 1.5 for f in (*TRAIN, "eval_oracle", "eval_noise")})
 PUBLISHED = ROOT / "results" / "report.md"  # the study of record's report, linked from the README
-SCRIPTS = ("benchmarks/reproduce.py", "benchmarks/calibration.py", "benchmarks/curtain_diagnostics.py")  # code besides src/, conf/
+SCRIPTS = ("benchmarks/reproduce.py", "benchmarks/calibration.py", "benchmarks/curtain_diagnostics.py",
+           "benchmarks/bn_population.py")  # code besides src/, conf/
 NOISE_COST = 5.0  # claim 6: noise "costs little" = less than this many points after 3 curtains (the earlier study's bar)
 
 
@@ -139,7 +141,36 @@ def plan(runs: Path, main_seeds: list[int], seeds: list[int], steps: int) -> dic
             diagnostics("entropy", "synthetic_3curtains", [], (run,)),
             diagnostics("visibility", "synthetic_visibility_calibrated", cal, (run, calib)),
         ]
+    jobs += population_jobs(runs, [j for j in jobs if j.script == "lc_active.train"])
     return {j.name: j for j in jobs}
+
+
+def population_jobs(runs: Path, trainings: list[Job]) -> list[Job]:
+    """The post-hoc BatchNorm study: per training run (not ``offline``, whose training curtains came from its initial
+    weights, not from the checkpoint), ``bn_<run>`` (``benchmarks/bn_population.py``: BatchNorm population statistics
+    of its training inputs, written beside its checkpoint) and ``eval_bn_<run>`` (its test sweep again, family
+    ``popbn_<family>``); for the main model also oracle curtains and noise (``popbn_eval_oracle``, ``popbn_eval_noise``)."""
+    jobs = []
+    for t in trainings:
+        if t.family == "offline":
+            continue
+        ckpt, overrides = str(runs / t.name / "checkpoints" / "population_bn.ckpt"), TRAIN[t.family]
+        bn = f"bn_{t.name}"
+        jobs.append(Job(bn, "bn_population", t.seed, "benchmarks/bn_population.py",
+                        ("--ckpt", str(runs / t.name / "checkpoints" / "last.ckpt"), "--out", ckpt, *overrides), tuple(overrides),
+                        "train", f"{bn}.txt", (t.name,), stdout=True))
+
+        def evaluate(name: str, family: str, o: list[str], output: str = "sweep_test.csv") -> Job:
+            o = (*o, f"ckpt_path={ckpt}")
+            return Job(name, family, t.seed, "lc_active.evaluate", (*o, f"hydra.run.dir={runs / name}"), o, "evaluate",
+                       f"{name}/{output}", (bn,))
+
+        jobs.append(evaluate(f"eval_bn_{t.name}", f"popbn_{t.family}", [*overrides, "callbacks=default"]))
+        if t.family == "dp3":
+            jobs += [evaluate(f"eval_bn_{t.name}_oracle", "popbn_eval_oracle", [MAIN, "planner=oracle", "callbacks=default", "eval_curtains=3"]),
+                     evaluate(f"eval_bn_{t.name}_noise", "popbn_eval_noise",
+                              [MAIN, "callbacks=full", "~callbacks.timing", "~callbacks.figures", "eval_curtains=3"], "noise10_test.csv")]
+    return jobs
 
 
 def calibration(runs: Path, calib: str) -> list[str]:
@@ -686,6 +717,60 @@ def compare(g: dict[str, Group], jobs: dict[str, Job], runs: Path, reference: Pa
             *md_table(["run", "largest change of 3D@0.5 R11"], [[n, f"{d:.2f}"] for n, d in rows])]
 
 
+def planner_table(g: dict[str, Group]) -> list[str]:
+    rows = []
+    for fam in ("dp1", *BASELINES):
+        group = g[fam]
+        name = "DP (ours, dp1)" if fam == "dp1" else fam
+        if not group:
+            rows.append([name, "0", "not run yet", *[""] * (len(COLUMNS) - 1)])
+            continue
+        rows.append([name, str(len(group)), *(fmt(at(group, 1, key)) for _, key in COLUMNS)])
+    return md_table(["planner", "seeds", *(c for c, _ in COLUMNS)], rows)
+
+
+def verdict_lines(g: dict[str, Group], timing: list[dict[str, str]], level: str = "##") -> tuple[list[str], list[tuple]]:
+    """The claims and the targets judged on ``g`` (R11, R40 below each), and the (R11, R40) verdict pairs."""
+    r11, r40 = claims(g, timing, KEY), claims(g, timing, KEY40)
+    lines = [f"{level} Claims (the paper's seven)", "", "Judged on 3D AP@0.5, moderate, R11 (the paper's metric); R40 below each.", ""]
+    for a, b in zip(r11, r40):
+        lines.append(f"- **{a.title}**: **{a.word()}**." + (f" {a.numbers}." if a.numbers else ""))
+        if b.numbers and b.ok is not None and not a.title.startswith("7."):
+            lines.append(f"  - R40: {b.word()}. {b.numbers}.")
+    t11, t40 = targets(g, KEY), targets(g, KEY40)
+    lines += ["", f"{level} Targets (the issue's; 3D AP@0.5, moderate, R11, R40 below each)", ""]
+    for a, b in zip(t11, t40):
+        lines.append(f"- **{a.title}**: **{a.word('met', 'NOT met')}**." + (f" {a.numbers}." if a.numbers else ""))
+        if b.numbers and b.ok is not None:
+            lines.append(f"  - R40: {b.word('met', 'NOT met')}. {b.numbers}.")
+    return [*lines, ""], list(zip(r11 + t11, r40 + t40))
+
+
+def population_section(g: dict[str, Group], timing: list[dict[str, str]]) -> list[str]:
+    """The post-hoc BatchNorm study (``population_jobs``): the same tables and verdicts on the re-estimated models."""
+    pop = {fam: g.get(f"popbn_{fam}", {}) for fam in g if not fam.startswith("popbn_")}
+    lines = ["## With BatchNorm population statistics (post hoc)", "",
+             "The same checkpoints, their BatchNorm running statistics replaced by population statistics of their own "
+             "training inputs (`benchmarks/bn_population.py`: 400 training clouds, k ~ U{0..K} curtains planned by the "
+             "checkpoint, batches of 16; the weights unchanged), evaluated again with the same planners and test frames. "
+             "Why: training normalises each layer with the statistics of a 2-cloud batch whose curtain counts differ, and "
+             "the running averages of those statistics mis-normalise clouds with several curtains at evaluation; see "
+             "`results/bn_population.md`. The offline model is left out (its training curtains came from its initial "
+             "weights); claim 7 (timing) is the main study's.", "",
+             "### Main model: running against population statistics, DP curtains", ""]
+    if pop["dp3"]:
+        K = min(len(rows) for rows in pop["dp3"].values())
+        lines += k_table([("running", g["dp3"]), ("population", pop["dp3"])], range(K))
+    else:
+        lines += ["Not run yet (`eval_bn_dp3_s*`).", ""]
+    lines += ["### Planners, population statistics (one curtain)", "", *planner_table(pop),
+              "### Oracle curtains, single beam only, noise: population statistics", "",
+              *k_table([("main, DP", pop["dp3"]), ("main, oracle", pop["eval_oracle"]), ("sb_only", pop["sb_only"]),
+                        ("main, evaluated under noise", pop["eval_noise"]), ("trained under noise", pop["noise10_trained"])],
+                       range(4), (KEY,))]
+    return lines + verdict_lines(pop, timing, "###")[0]
+
+
 def report(out: Path, jobs: dict[str, Job], runs: Path, steps: int, command: str, reference: Path | None = None) -> str:
     g = groups(jobs, runs)
     timing = timing_rows(jobs, runs)
@@ -699,16 +784,7 @@ def report(out: Path, jobs: dict[str, Job], runs: Path, steps: int, command: str
         lines += ["![AP vs curtains](ap_vs_curtains.png)", ""]
     else:
         lines += ["Not run yet (`dp3_s*`).", ""]
-    lines += ["## Planners (each trained and tested with its own planner and one curtain; paper Table 2)", ""]
-    rows = []
-    for fam in ("dp1", *BASELINES):
-        group = g[fam]
-        name = "DP (ours, dp1)" if fam == "dp1" else fam
-        if not group:
-            rows.append([name, "0", "not run yet", *[""] * (len(COLUMNS) - 1)])
-            continue
-        rows.append([name, str(len(group)), *(fmt(at(group, 1, key)) for _, key in COLUMNS)])
-    lines += md_table(["planner", "seeds", *(c for c, _ in COLUMNS)], rows)
+    lines += ["## Planners (each trained and tested with its own planner and one curtain; paper Table 2)", "", *planner_table(g)]
     sections = (("Single-beam-only model against the main model (DP curtains)", [("main", main), ("sb_only", g["sb_only"])]),
                 ("Offline (frozen initial weights) against online curtain generation", [("online", main), ("offline", g["offline"])]),
                 ("Noise (our 10 % preset: 10 % dropout, 10 % spurious returns, jitter 0.1 × sheet thickness)",
@@ -722,24 +798,14 @@ def report(out: Path, jobs: dict[str, Job], runs: Path, steps: int, command: str
                       and (ROOT / runs / j.name / "timing.md").exists() and done(j, runs)), None)
     if timing_md:
         lines += ["## Timing (batch 1, this CPU)", "", timing_md.read_text().strip(), ""]
-    r11, r40 = claims(g, timing, KEY), claims(g, timing, KEY40)
-    lines += ["## Claims (the paper's seven)", "", "Judged on 3D AP@0.5, moderate, R11 (the paper's metric); R40 below each.", ""]
-    for a, b in zip(r11, r40):
-        lines.append(f"- **{a.title}**: **{a.word()}**." + (f" {a.numbers}." if a.numbers else ""))
-        if b.numbers and b.ok is not None and not a.title.startswith("7."):
-            lines.append(f"  - R40: {b.word()}. {b.numbers}.")
-    t11, t40 = targets(g, KEY), targets(g, KEY40)
-    lines += ["", "## Targets (the issue's; 3D AP@0.5, moderate, R11, R40 below each)", ""]
-    for a, b in zip(t11, t40):
-        lines.append(f"- **{a.title}**: **{a.word('met', 'NOT met')}**." + (f" {a.numbers}." if a.numbers else ""))
-        if b.numbers and b.ok is not None:
-            lines.append(f"  - R40: {b.word('met', 'NOT met')}. {b.numbers}.")
-    judged = [(a, b) for a, b in zip(r11 + t11, r40 + t40) if a.ok is not None and b.ok is not None]
+    verdicts, pairs = verdict_lines(g, timing)
+    lines += verdicts
+    judged = [(a, b) for a, b in pairs if a.ok is not None and b.ok is not None]
     differ = [a.title for a, b in judged if a.ok != b.ok]
     if judged:
-        lines += ["", f"R11 and R40 give the same verdict on {len(judged) - len(differ)} of the {len(judged)} claims and targets "
-                  "judged so far" + (f"; they differ on: {'; '.join(differ)}." if differ else ".")]
-    lines += ["", *runs_section(jobs, runs, command)]
+        lines += [f"R11 and R40 give the same verdict on {len(judged) - len(differ)} of the {len(judged)} claims and targets "
+                  "judged so far" + (f"; they differ on: {'; '.join(differ)}." if differ else "."), ""]
+    lines += [*population_section(g, timing), *runs_section(jobs, runs, command)]
     if reference is not None:
         lines += compare(g, jobs, runs, reference / "runs")
     return "\n".join(lines) + "\n"

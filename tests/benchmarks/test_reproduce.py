@@ -79,12 +79,15 @@ def fake_study(runs: Path) -> dict:
             "sb_only": [52, 51, 50, 50], "offline": [55, 58, 59, 60], "eval_noise": [49, 59, 60, 61], "noise10_trained": [48, 55, 56, 57],
             "eval_oracle": [50, 70, 70, 70], "oracle3": [55, 54, 54, 54], "eval_visibility": [50, 63, 64, 65]}
     for j in jobs.values():
-        if j.family in base:
-            r11 = [v + E[j.seed] for v in base[j.family]]
-            r40 = [v - 3 if k == 1 and j.family == "dp3" else v for k, v in enumerate(r11)]  # R40: one curtain adds only +9
+        family = j.family.removeprefix("popbn_")  # the post-hoc BatchNorm study: the same numbers, + 5 after curtains
+        if family in base:
+            r11 = [v + E[j.seed] + (5 * (k > 0) if j.family.startswith("popbn_") else 0) for k, v in enumerate(base[family])]
+            r40 = [v - 3 if k == 1 and family == "dp3" else v for k, v in enumerate(r11)]  # R40: one curtain adds only +9
             write_sweep(runs / j.output, r11, r40)
             if j.output.endswith("sweep_test.csv"):
                 (runs / j.output).with_suffix(".md").write_text(SWEEP_MD)
+        elif j.family == "bn_population":
+            (runs / j.output).write_text("BatchNorm population statistics over 400 training clouds\n")
         elif j.family.startswith("diag"):
             reached = {"diag_entropy": 28, "diag_visibility": 39}[j.family] + j.seed
             seen = [60.0, 62.0, 61.0, 60.0] if j.family == "diag_entropy" else [60.0, 62.0, 61.0, 57.0]  # visibility: -3 after 3
@@ -119,7 +122,8 @@ def test_claims_and_targets_on_a_fake_runs_folder(tmp_path, monkeypatch):
 
     out = tmp_path
     text = R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
-    assert "one consistent set of runs" in text and "43 of 43 done" in text and "not run yet" not in text
+    main_part = text[:text.index("## With BatchNorm population statistics")]
+    assert "one consistent set of runs" in text and "95 of 95 done" in text and "not run yet" not in main_part
     assert "200 frames; counted GT (2D heights at native resolution): easy 271, moderate 469, hard 762" in text
     assert "| 1 | 62.0 ± 0.5 | " in text  # the main table, mean ± std over the three seeds
     assert "they differ on: after one DP curtain, at least 10 points" in text
@@ -129,6 +133,12 @@ def test_claims_and_targets_on_a_fake_runs_folder(tmp_path, monkeypatch):
     assert "- seen cars, after 3, visibility − entropy: -3.0 (2 × larger std = 1.0: real by 2.0)" in text
     assert "real losses: seen cars after 3 (R11), seen cars after 3 (R40)." in text
     assert (out / "ap_vs_curtains.png").exists()
+    # the post-hoc BatchNorm study: its own verdicts; one curtain now adds 17 (R11) and 14 (R40): target 1 met at both
+    pop = text[text.index("## With BatchNorm population statistics"):]
+    assert "| 1 | 62.0 ± 0.5 | 59.0 ± 0.5 | 67.0 ± 0.5 | 64.0 ± 0.5 |" in pop  # running R11, R40; population R11, R40
+    assert "- **after one DP curtain, at least 10 points above 0 curtains (paper: +18.1)**: **met**. 50.0 ± 0.5 / 67.0 ± 0.5" in pop
+    assert "  - R40: met. 50.0 ± 0.5 / 64.0 ± 0.5" in pop
+    assert "**5. offline (frozen-weights) curtain generation collapses**: **not run yet**" in pop  # left out on purpose
 
     monkeypatch.setattr(R, "code_version", lambda commit, script="lc_active.train": commit[:1] + ("+d" if "diag" in script else ""))
     assert "one consistent set of runs" in R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
@@ -145,8 +155,8 @@ def test_report_only_on_an_empty_folder_lists_every_run_as_not_run_yet(tmp_path)
     for name, job in jobs.items():
         assert f"| {name} | {job.family} | not run yet |" in text
         assert R.shlex.join(job.argv()) in text  # its command, to run it by hand
-    assert "0 of 43 done" in text
-    assert text.count("**not run yet**") == 8 + 6  # every claim and every target
+    assert "0 of 95 done" in text
+    assert text.count("**not run yet**") == 2 * (8 + 6)  # every claim and every target, in the main and the BatchNorm study
     assert not (tmp_path / "runs").exists()  # nothing was run
 
 
@@ -156,7 +166,8 @@ def test_every_command_composes(compose, tmp_path):
     for s in R.MAIN_SEEDS:  # as the calibrations write them, so that the visibility runs carry numbers
         (runs / f"calib_dp3_s{s}.calibration.json").write_text('{"scale": 2.2283, "bias": 0.3761}')
     jobs = R.plan(runs, R.MAIN_SEEDS, R.SEEDS, R.STEPS)
-    assert len(jobs) == 3 + 2 * (1 + len(R.BASELINES) + 2) + 2 + 6 * 3
+    trainings = 3 + 2 * (1 + len(R.BASELINES) + 2) + 2
+    assert len(jobs) == trainings + 6 * 3 + 2 * (trainings - 2) + 2 * 3  # + the BatchNorm study: all but offline
     for job in jobs.values():
         cfg = compose(list(job.composes), tmp_path, config_name=job.config)
         if job.script == "lc_active.train":
@@ -170,11 +181,19 @@ def test_every_command_composes(compose, tmp_path):
         if expected:
             assert (cfg.planner_name, cfg.max_curtains, cfg.eval_curtains) == expected, job.name
         assert cfg.generation == ("offline" if job.family == "offline" else "online")
-        assert cfg.noise == ("paper10" if job.family == "noise10_trained" else None)
+        assert cfg.noise == ("paper10" if "+experiment=synthetic_noise10" in job.composes else None)
         if job.family == "eval_noise":
             assert "noise_sweep" in cfg.callbacks and ("timing" in cfg.callbacks) == (job.seed == R.MAIN_SEEDS[0])
-        if job.script == "lc_active.evaluate":
+        if job.script == "lc_active.evaluate" and not job.family.startswith("popbn_"):
             assert cfg.ckpt_path == str(runs / f"dp3_s{job.seed}" / "checkpoints" / "last.ckpt")
+        if job.family.startswith("popbn_"):  # the same test sweep as its training, on the re-estimated checkpoint
+            bn = jobs[job.needs[0]]
+            trained = jobs[bn.needs[0]]
+            assert cfg.ckpt_path == bn.args[bn.args.index("--out") + 1] == str(runs / trained.name / "checkpoints" / "population_bn.ckpt")
+            train_cfg = compose(list(trained.composes), tmp_path, config_name="train")
+            if job.family == f"popbn_{trained.family}":
+                assert (cfg.planner_name, cfg.eval_curtains, cfg.noise) == (train_cfg.planner_name, train_cfg.eval_curtains, train_cfg.noise)
+            assert cfg.max_curtains == train_cfg.max_curtains, job.name
         if job.family in ("eval_visibility", "diag_visibility"):
             assert cfg.utility == "visibility" and dict(cfg.calibration) == {"scale": 2.2283, "bias": 0.3761}
         if job.family.startswith("diag"):
