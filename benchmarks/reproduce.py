@@ -381,15 +381,15 @@ def missed_reached(path: Path) -> tuple[int, int] | None:
     return None
 
 
-def subset_ap(path: Path) -> dict[str, list[tuple[float, float]]]:
-    """``{"seen" | "missed": [(R11, R40) after k = 0..3]}`` of the DP rows of a ``curtain_diagnostics.py``
-    printout: 3D AP@0.5 (moderate) on the cars the single beam saw, and on those in range it missed; ``{}`` if the
-    printout has no such rows (the script before it measured them)."""
+def subset_ap(path: Path) -> dict[str, tuple[int, list[tuple[float, float]]]]:
+    """``{"seen" | "missed": (moderate cars, [(R11, R40) after k = 0..3])}`` of the DP rows of a
+    ``curtain_diagnostics.py`` printout: 3D AP@0.5 (moderate) on the cars the single beam saw, and on those in range
+    it missed; ``{}`` if the printout has no such rows (the script before it measured them)."""
     out = {}
     for line in path.read_text().splitlines():
         parts = line.split()
         if len(parts) > 3 and parts[0] == "dp" and parts[1] in ("seen", "missed"):
-            out[parts[1]] = [(float(a), float(b)) for a, b in re.findall(r"(\d+\.\d+)\s*/\s*(\d+\.\d+)", line)]
+            out[parts[1]] = (int(parts[2]), [(float(a), float(b)) for a, b in re.findall(r"(\d+\.\d+)\s*/\s*(\d+\.\d+)", line)])
     return out
 
 
@@ -656,7 +656,10 @@ def subset_section(jobs: dict[str, Job], runs: Path) -> list[str]:
     per = {fam: {s: v for s, v in seeds.items() if v} for fam, seeds in per.items()}
 
     def values(fam: str, subset: str, k: int, r: int) -> list[float]:
-        return [v[subset][k][r] for v in per[fam].values() if len(v.get(subset, ())) > k]
+        return [v[subset][1][k][r] for v in per[fam].values() if subset in v and len(v[subset][1]) > k]
+
+    def cars(subset: str) -> str:  # moderate cars in the subset, per seed (the same for both utilities)
+        return "/".join(str(v[subset][0]) for v in per["diag_entropy"].values() if subset in v)
 
     lines = ["### AP on the cars the single beam saw, and on those it missed", "",
              "3D AP@0.5 moderate R11 (R40) of the same diagnostics runs (DP planner, 200 test frames): *seen* counts only the cars "
@@ -664,9 +667,9 @@ def subset_section(jobs: dict[str, Job], runs: Path) -> list[str]:
              "class: a detection on it is neither a true nor a false positive).", ""]
     if not (per["diag_entropy"] and per["diag_visibility"]):
         return [*lines, "Not measured yet (`diag_dp3_s*` runs of `benchmarks/curtain_diagnostics.py` with the AP table).", ""]
-    rows = [[f"{name}, {subset}", *(f"{fmt(values(fam, subset, k, 0))} ({fmt(values(fam, subset, k, 1))})" for k in range(4))]
+    rows = [[f"{name}, {subset}", cars(subset), *(f"{fmt(values(fam, subset, k, 0))} ({fmt(values(fam, subset, k, 1))})" for k in range(4))]
             for subset in ("seen", "missed") for name, fam in (("entropy", "diag_entropy"), ("visibility, calibrated", "diag_visibility"))]
-    lines += md_table(["utility, cars", *(f"k = {k}" for k in range(4))], rows)
+    lines += md_table(["utility, cars", "moderate cars (per seed)", *(f"k = {k}" for k in range(4))], rows)
     losses = []
     for subset in ("seen", "missed"):
         for k in (1, 2, 3):

@@ -129,7 +129,7 @@ def test_claims_and_targets_on_a_fake_runs_folder(tmp_path, monkeypatch):
     assert "they differ on: after one DP curtain, at least 10 points" in text
     assert "14.0 ± 0.5 % (87 / 621)" in text  # entropy: 28 + 29 + 30 of 3 x 207 missed cars
     # AP on the seen / missed cars: visibility loses 3 on the seen cars after 3 (> 2 x 0.5), gains 5 k on the missed
-    assert "| visibility, calibrated, missed | 10.0 ± 0.5 (9.0 ± 0.5) | 20.0 ± 0.5 (19.0 ± 0.5) |" in text
+    assert "| visibility, calibrated, missed | 400/400/400 | 10.0 ± 0.5 (9.0 ± 0.5) | 20.0 ± 0.5 (19.0 ± 0.5) |" in text
     assert "- seen cars, after 3, visibility − entropy: -3.0 (2 × larger std = 1.0: real by 2.0)" in text
     assert "real losses: seen cars after 3 (R11), seen cars after 3 (R40)." in text
     assert (out / "ap_vs_curtains.png").exists()
