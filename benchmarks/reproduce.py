@@ -714,10 +714,22 @@ def compare(g: dict[str, Group], jobs: dict[str, Job], runs: Path, reference: Pa
         return [f"## Re-run against `{reference}`", "", "No run finished in both studies.", ""]
     worst, spread = max(d for _, d in rows), max(stds) if stds else None
     verdict = ("spread unknown" if spread is None else "within" if worst <= spread else "NOT within") + " the seed spread"
-    return [f"## Re-run against `{reference}`", "",
+    # the printouts of the scripts (calibrations, diagnostics, BatchNorm passes), but for the lines that name paths
+    same = [(j.name, printout(ROOT / runs / j.output) == printout(reference / j.output))
+            for j in jobs.values() if j.stdout and done(j, runs) and (reference / j.output).exists()]
+    shown = reference.relative_to(ROOT) if reference.is_relative_to(ROOT) else reference
+    return [f"## Re-run against `{shown}`", "",
             f"Largest change of 3D AP@0.5 R11 over the runs and curtain counts: {worst:.2f} points; the main model's largest std "
             f"over seeds: {'?' if spread is None else f'{spread:.2f}'} ({verdict}).", "",
-            *md_table(["run", "largest change of 3D@0.5 R11"], [[n, f"{d:.2f}"] for n, d in rows])]
+            *md_table(["run", "largest change of 3D@0.5 R11"], [[n, f"{d:.2f}"] for n, d in rows]),
+            *([f"Script printouts (calibrations, diagnostics; the lines naming paths left out) identical in both: "
+               f"{sum(ok for _, ok in same)} of {len(same)}" + "".join(f"; differs: {n}" for n, ok in same if not ok) + ".", ""]
+              if same else [])]
+
+
+def printout(path: Path) -> list[str]:
+    """A script's output without the lines that name the runs folder (they differ between two studies' folders)."""
+    return [line for line in path.read_text().splitlines() if "runs/" not in line]
 
 
 def planner_table(g: dict[str, Group]) -> list[str]:

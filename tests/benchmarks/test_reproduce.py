@@ -140,6 +140,17 @@ def test_claims_and_targets_on_a_fake_runs_folder(tmp_path, monkeypatch):
     assert "  - R40: met. 50.0 ± 0.5 / 64.0 ± 0.5" in pop
     assert "**5. offline (frozen-weights) curtain generation collapses**: **not run yet**" in pop  # left out on purpose
 
+    # a re-run into another folder, compared with this one: one sweep changed by 0.25, one printout differs
+    rerun = tmp_path / "rerun" / "runs"
+    fake_study(rerun)
+    write_sweep(rerun / jobs["dp1_s0"].output, [50.25, 62.0], [50.25, 62.0])
+    (rerun / jobs["diag_dp3_s1_entropy"].output).write_text("other counts\n")
+    text = R.report(tmp_path / "rerun", jobs, rerun, 1500, "python benchmarks/reproduce.py", runs.parent)
+    assert "Largest change of 3D AP@0.5 R11 over the runs and curtain counts: 0.75 points" in text  # 50.25 vs 49.5 (seed 0)
+    assert "| dp1_s0 | 0.75 |" in text and "| dp3_s0 | 0.00 |" in text
+    n = sum(j.stdout for j in jobs.values())
+    assert f"identical in both: {n - 1} of {n}; differs: diag_dp3_s1_entropy." in text
+
     monkeypatch.setattr(R, "code_version", lambda commit, script="lc_active.train": commit[:1] + ("+d" if "diag" in script else ""))
     assert "one consistent set of runs" in R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
     finish(runs, jobs["dp3_s2"], commit="b" * 40)

@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.3531
+- calibration.bias=0.68
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/dp3_s1/checkpoints/last.ckpt
+- eval_curtains=3

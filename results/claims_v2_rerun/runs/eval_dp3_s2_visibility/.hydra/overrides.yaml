@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.3517
+- calibration.bias=0.6414
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/dp3_s2/checkpoints/last.ckpt
+- eval_curtains=3
