@@ -604,17 +604,22 @@ def k_table(sides: list[tuple[str, Group]], ks, keys=(KEY, KEY40)) -> list[str]:
     return [f"Seeds: {seeds}.", "", *md_table(head, rows)]
 
 
-def plot(main: Group, path: Path) -> None:
+def plot(sides: list[tuple[str, Group]], path: Path) -> None:
+    """3D AP@0.5 (R11, R40) against the number of DP curtains, mean ± std over seeds, one colour per side."""
     from lc_active.viz.bev import plt, save
 
-    K = min(len(rows) for rows in main.values())
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
-    for key, style in ((KEY, "o-"), (KEY40, "o--"), ("bev/moderate/iou0.5/R11", "s-"), ("bev/moderate/iou0.5/R40", "s--")):
-        ms = [mean_std(at(main, k, key)) for k in range(K)]
-        ax.errorbar(range(K), [m for m, _ in ms], yerr=[s or 0.0 for _, s in ms], fmt=style, ms=3, capsize=2, label=label(key))
+    for (name, group), colour in zip(sides, ("tab:blue", "tab:orange")):
+        if not group:
+            continue
+        K = min(len(rows) for rows in group.values())
+        for key, style in ((KEY, "o-"), (KEY40, "s--")):
+            ms = [mean_std(at(group, k, key)) for k in range(K)]
+            ax.errorbar(range(K), [m for m, _ in ms], yerr=[s or 0.0 for _, s in ms], fmt=style, color=colour, ms=3, capsize=2,
+                        label=f"{name}, {key.rsplit('/', 1)[-1]} ({len(group)} seeds)")
     ax.set_xlabel("number of light curtains (DP)")
-    ax.set_ylabel("AP (%)")
-    ax.set_title(f"main model, mean ± std over {len(main)} seed(s)", fontsize=9)
+    ax.set_ylabel("3D AP@0.5, moderate (%)")
+    ax.set_title("main model, mean ± std over seeds", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     save(fig, path)
@@ -795,7 +800,7 @@ def report(out: Path, jobs: dict[str, Job], runs: Path, steps: int, command: str
     if main:
         K = min(len(rows) for rows in main.values())
         lines += k_table([("", main)], range(K), [key for _, key in COLUMNS])
-        plot(main, out / "ap_vs_curtains.png")
+        plot([("BatchNorm running statistics (as trained)", main), ("population statistics", g["popbn_dp3"])], out / "ap_vs_curtains.png")
         lines += ["![AP vs curtains](ap_vs_curtains.png)", ""]
     else:
         lines += ["Not run yet (`dp3_s*`).", ""]
