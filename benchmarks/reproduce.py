@@ -721,7 +721,8 @@ def compare(g: dict[str, Group], jobs: dict[str, Job], runs: Path, reference: Pa
     verdict = ("spread unknown" if spread is None else "within" if worst <= spread else "NOT within") + " the seed spread"
     # the printouts of the scripts (calibrations, diagnostics, BatchNorm passes), but for the lines that name paths
     same = [(j.name, printout(ROOT / runs / j.output) == printout(reference / j.output))
-            for j in jobs.values() if j.stdout and done(j, runs) and (reference / j.output).exists()]
+            for j in jobs.values() if j.stdout and done(j, runs) and (reference / j.output).exists()
+            and printout(reference / j.output)]  # a printout that only names paths has nothing to compare
     shown = reference.relative_to(ROOT) if reference.is_relative_to(ROOT) else reference
     return [f"## Re-run against `{shown}`", "",
             f"Largest change of 3D AP@0.5 R11 over the runs and curtain counts: {worst:.2f} points; the main model's largest std "

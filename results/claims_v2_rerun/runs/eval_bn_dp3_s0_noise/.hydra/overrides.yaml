@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- callbacks=full
+- ~callbacks.timing
+- ~callbacks.figures
+- eval_curtains=3
+- ckpt_path=results/claims_v2_rerun/runs/dp3_s0/checkpoints/population_bn.ckpt

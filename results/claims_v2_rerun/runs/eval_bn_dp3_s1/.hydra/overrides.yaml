@@ -1,0 +1,3 @@
+- +experiment=synthetic_3curtains
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/dp3_s1/checkpoints/population_bn.ckpt

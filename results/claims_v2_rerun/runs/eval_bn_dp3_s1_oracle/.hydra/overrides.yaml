@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- callbacks=default
+- eval_curtains=3
+- ckpt_path=results/claims_v2_rerun/runs/dp3_s1/checkpoints/population_bn.ckpt
