@@ -562,17 +562,17 @@ def header(jobs: dict[str, Job], runs: Path, steps: int, command: str) -> list[s
     if records:
         commits: dict[str, list[str]] = {}  # code version -> runs
         made_at: dict[str, set[str]] = {}  # code version -> commits
+        per_script: dict[str, set[str]] = {}  # script -> the code versions of its runs
         for n, r in records.items():
             code_id = code_version(r["commit"], jobs[n].script) + (" + uncommitted changes" if r["uncommitted_changes"] else "")
             commits.setdefault(code_id, []).append(n)
             made_at.setdefault(code_id, set()).add(r["commit"][:10])
+            per_script.setdefault(jobs[n].script, set()).add(code_id)
         hosts = sorted({f"{r['host']} ({r['cpus']} CPU cores)" for r in records.values()})
         torch = sorted({r["torch"] for r in records.values()})
         compute = sum(r["wall_s"] for r in records.values())
-        scripts = {jobs[n].script for n in records}
-        consistent = (len({c.split("+")[0] for c in commits}) == 1 and len(commits) <= len(scripts)
-                      and not any("uncommitted" in c for c in commits)
-                      and all(len({c for c, ns in commits.items() if any(jobs[n].script == sc for n in ns)}) == 1 for sc in scripts))
+        consistent = (len({c.split("+")[0] for c in commits}) == 1 and all(len(v) == 1 for v in per_script.values())
+                      and not any("uncommitted" in c for c in commits))
         all_commits = sorted(set().union(*made_at.values()))
         code = (f"src/, conf/ identical for every run, and each script identical for all its runs (commits "
                 f"{', '.join(all_commits)}): one consistent set of runs" if consistent else
