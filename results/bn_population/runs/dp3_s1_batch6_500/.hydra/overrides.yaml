@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- seed=1
+- data.batch_size=6
+- trainer.max_steps=500
+- eval_curtains=3

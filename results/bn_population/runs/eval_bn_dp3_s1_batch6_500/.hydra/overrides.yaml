@@ -1,0 +1,4 @@
+- +experiment=synthetic_3curtains
+- callbacks=default
+- eval_curtains=3
+- ckpt_path=results/bn_population/runs/dp3_s1_batch6_500/checkpoints/population_bn.ckpt

@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.6352
+- calibration.bias=1.5113
+- callbacks=default
+- ckpt_path=results/claims_v2/runs/dp3_s1/checkpoints/population_bn.ckpt
+- eval_curtains=3

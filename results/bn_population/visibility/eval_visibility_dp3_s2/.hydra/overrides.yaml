@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.725
+- calibration.bias=1.7949
+- callbacks=default
+- ckpt_path=results/claims_v2/runs/dp3_s2/checkpoints/population_bn.ckpt
+- eval_curtains=3
