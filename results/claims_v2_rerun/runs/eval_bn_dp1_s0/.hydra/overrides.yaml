@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- max_curtains=1
+- eval_curtains=1
+- task_name=synthetic_dp1
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/dp1_s0/checkpoints/population_bn.ckpt

@@ -1,0 +1,3 @@
+- +experiment=synthetic_random
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/random_s1/checkpoints/population_bn.ckpt

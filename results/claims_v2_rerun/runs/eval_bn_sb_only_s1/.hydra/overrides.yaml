@@ -1,0 +1,4 @@
+- +experiment=synthetic_sb_only
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/sb_only_s1/checkpoints/population_bn.ckpt
