@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import types
 from pathlib import Path
 
 import torch
@@ -46,12 +45,11 @@ def best_overlap(a: torch.Tensor, b: torch.Tensor, dim: int) -> torch.Tensor:
 
 
 def batch_statistics(detector: torch.nn.Module) -> None:
-    """Keep every BatchNorm layer of ``detector`` in training mode (the loop sets the detector to eval mode) with
-    momentum 0, so it normalises with the current batch's statistics and leaves its running ones untouched."""
+    """Drop the running statistics of every BatchNorm layer of ``detector``: without them a layer normalises with
+    the statistics of the current batch, in eval mode too (the loop runs the detector in eval mode)."""
     for m in detector.modules():
         if isinstance(m, torch.nn.modules.batchnorm._BatchNorm):
-            m.momentum = 0.0
-            m.train = types.MethodType(lambda self, mode=True: torch.nn.Module.train(self, True), m)
+            m.track_running_stats, m.running_mean, m.running_var = False, None, None
 
 
 def main() -> None:
@@ -132,15 +130,16 @@ def main() -> None:
                 r["dets"] += len(boxes)
                 on_car = best_overlap(gt, boxes, 0)
                 r["loose"] += int(((on_car >= 0.1) & (on_car < 0.5)).sum())  # on a car, but below IoU 0.5: a FP at 0.5
+                fp_other = fp & ~on_labelled
                 r["fp_labelled"] += int((fp & on_labelled).sum())
-                r["fp_other"] += int((fp & ~on_labelled).sum())
-                cloud = step.points[:, 1:4].double()
-                inside = points_in_boxes(cloud[step.points[:, 0] == b], boxes[fp & ~on_labelled].double(), 0.3)  # (P, F)
-                is_lidar = torch.arange(len(step.points))[step.points[:, 0] == b] < n_lidar  # the loop appends returns
+                r["fp_other"] += int(fp_other.sum())
+                mine = step.points[:, 0] == b
+                inside = points_in_boxes(step.points[mine, 1:4].double(), boxes[fp_other].double(), 0.3)  # (P, F)
+                is_lidar = mine.nonzero()[:, 0] < n_lidar  # the loop appends returns after the single-beam points
                 r["fp_lidar"] += int(inside[is_lidar].sum())
                 r["fp_returns"] += int(inside[~is_lidar].sum())
                 r["fp_empty"] += int((~inside.any(0)).sum())
-                r["fp_score"] += float(scores[fp & ~on_labelled].sum())
+                r["fp_score"] += float(scores[fp_other].sum())
     print(f"{n} {args.split} frames, detector {args.ckpt}, {K} curtain(s) by {args.planner}")
     print(f"{'curtains':>8}{'easy cars':>10}{'found IoU>=0.5':>16}{'any overlap':>13}{'dets/frame':>12}"
           f"{'loose boxes/frame':>19}{'FP/frame on labelled':>22}{'FP/frame elsewhere':>20}"

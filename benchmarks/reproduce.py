@@ -55,6 +55,9 @@ ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_OUT = ROOT / "results" / "claims_v2"
 STEPS, MAIN_SEEDS, SEEDS = 1500, [0, 1, 2], [0, 1]  # the main job's budget; seeds of the main model, of the others
 MAIN = "+experiment=synthetic_3curtains"
+ORACLE_EVAL = [MAIN, "planner=oracle", "callbacks=default"]  # the main model with oracle curtains
+NOISE_EVAL = [MAIN, "callbacks=full"]  # ... clean and noisy sweeps (and the timing study, the figures)
+NO_TIMING = ["~callbacks.timing", "~callbacks.figures"]
 BASELINES = ("random", "fixed_15", "fixed_30", "fixed_45", "greedy_random", "greedy_minvel", "frontoparallel_uncertainty")
 PAPER_VKITTI_3D05 = (39.9, 58.0, 60.9, 68.5)  # paper Table 1: Virtual KITTI 3D AP@0.5 after 0..3 curtains
 KEY, KEY40 = "3d/moderate/iou0.5/R11", "3d/moderate/iou0.5/R40"
@@ -129,10 +132,10 @@ def plan(runs: Path, main_seeds: list[int], seeds: list[int], steps: int) -> dic
             return Job(name, f"diag_{family}", s, "benchmarks/curtain_diagnostics.py", args,
                        (f"+experiment={experiment}", *overrides), "train", f"{name}.txt", needs, stdout=True)
 
-        timing = [] if s == main_seeds[0] else ["~callbacks.timing", "~callbacks.figures"]  # timing once
+        timing = [] if s == main_seeds[0] else NO_TIMING  # timing once
         jobs += [
-            evaluate("oracle", [MAIN, "planner=oracle", "callbacks=default"], "sweep_test.csv"),
-            evaluate("noise", [MAIN, "callbacks=full", *timing], "noise10_test.csv"),
+            evaluate("oracle", ORACLE_EVAL, "sweep_test.csv"),
+            evaluate("noise", [*NOISE_EVAL, *timing], "noise10_test.csv"),
             Job(calib, "calib", s, "benchmarks/calibration.py",
                 ("--ckpt", ckpt, "--frames", "50", "--write", str(runs / f"{calib}.calibration.json"), MAIN), (MAIN,), "train",
                 f"{calib}.calibration.json", (run,), stdout=True),
@@ -167,9 +170,9 @@ def population_jobs(runs: Path, trainings: list[Job]) -> list[Job]:
 
         jobs.append(evaluate(f"eval_bn_{t.name}", f"popbn_{t.family}", [*overrides, "callbacks=default"]))
         if t.family == "dp3":
-            jobs += [evaluate(f"eval_bn_{t.name}_oracle", "popbn_eval_oracle", [MAIN, "planner=oracle", "callbacks=default", "eval_curtains=3"]),
-                     evaluate(f"eval_bn_{t.name}_noise", "popbn_eval_noise",
-                              [MAIN, "callbacks=full", "~callbacks.timing", "~callbacks.figures", "eval_curtains=3"], "noise10_test.csv")]
+            jobs += [evaluate(f"eval_bn_{t.name}_oracle", "popbn_eval_oracle", [*ORACLE_EVAL, "eval_curtains=3"]),
+                     evaluate(f"eval_bn_{t.name}_noise", "popbn_eval_noise", [*NOISE_EVAL, *NO_TIMING, "eval_curtains=3"],
+                              "noise10_test.csv")]
     return jobs
 
 
@@ -656,9 +659,8 @@ def visibility_section(g: dict[str, Group], jobs: dict[str, Job], runs: Path) ->
 
 def subset_section(jobs: dict[str, Job], runs: Path) -> list[str]:
     """AP on the cars the single beam saw and on those it missed, per utility (the diagnostics runs)."""
-    per = {fam: {j.seed: subset_ap(ROOT / runs / j.output) for j in jobs.values() if j.family == fam and done(j, runs)}
+    per = {fam: {j.seed: v for j in jobs.values() if j.family == fam and done(j, runs) and (v := subset_ap(ROOT / runs / j.output))}
            for fam in ("diag_entropy", "diag_visibility")}
-    per = {fam: {s: v for s, v in seeds.items() if v} for fam, seeds in per.items()}
 
     def values(fam: str, subset: str, k: int, r: int) -> list[float]:
         return [v[subset][1][k][r] for v in per[fam].values() if subset in v and len(v[subset][1]) > k]
@@ -720,9 +722,9 @@ def compare(g: dict[str, Group], jobs: dict[str, Job], runs: Path, reference: Pa
     worst, spread = max(d for _, d in rows), max(stds) if stds else None
     verdict = ("spread unknown" if spread is None else "within" if worst <= spread else "NOT within") + " the seed spread"
     # the printouts of the scripts (calibrations, diagnostics, BatchNorm passes), but for the lines that name paths
-    same = [(j.name, printout(ROOT / runs / j.output) == printout(reference / j.output))
+    same = [(j.name, printout(ROOT / runs / j.output) == theirs)
             for j in jobs.values() if j.stdout and done(j, runs) and (reference / j.output).exists()
-            and printout(reference / j.output)]  # a printout that only names paths has nothing to compare
+            and (theirs := printout(reference / j.output))]  # a printout that only names paths has nothing to compare
     shown = reference.relative_to(ROOT) if reference.is_relative_to(ROOT) else reference
     return [f"## Re-run against `{shown}`", "",
             f"Largest change of 3D AP@0.5 R11 over the runs and curtain counts: {worst:.2f} points; the main model's largest std "
