@@ -1,0 +1,112 @@
+"""BatchNorm population statistics: re-estimate a trained detector's running statistics over its training inputs.
+
+Why (``results/bn_population.md``): training normalises every BatchNorm layer with the statistics of its batch (2
+clouds here, each with its own curtain count k ~ U{0..K}), evaluation with running averages of those batch
+statistics (momentum 0.01). With two clouds per batch the batch statistics swing with the batch's mix of curtain
+counts, and their running average is not the statistics of any one cloud, so a cloud with several curtains is
+normalised at evaluation unlike anything in training: the detector then fires confidently on unlabelled structure
+and curtains lower AP. The remedy (known as "precise BatchNorm") replaces every layer's running mean and variance by
+the average statistics of many batches of the training input distribution, drawn as training draws them, with the
+final weights. The weights are unchanged.
+
+:func:`training_clouds` draws those inputs (the first ``frames`` training frames in batches of ``batch`` clouds,
+k ~ U{0..K} per cloud, curtains planned by the detector itself with its current statistics),
+:func:`population_statistics` sets the statistics, and :class:`PopulationBatchNorm` does both at the end of
+``fit`` (``bn_statistics=population``), so the test sweep and ``checkpoints/population_bn.ckpt`` use them.
+``benchmarks/bn_population.py`` does the same post hoc on a finished run's checkpoint.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import lightning as L
+import torch
+from tqdm import tqdm
+
+from lc_active.data.scene import collate_scenes
+
+__all__ = ["BN_STATISTICS", "PopulationBatchNorm", "population_statistics", "training_clouds"]
+
+#: Values of the ``bn_statistics`` setting: ``running`` (PyTorch's running averages, as trained) or ``population``.
+BN_STATISTICS = ("running", "population")
+
+
+def population_statistics(detector: torch.nn.Module, clouds: list[tuple[torch.Tensor, int]]) -> None:
+    """Set every BatchNorm layer's running mean / variance of ``detector`` to the average of the statistics of the
+    batches ``clouds`` (each ``(points, batch_size)``: (P, 5) points ``(batch index, x, y, z, feature)``, ego frame)
+    forwarded in training mode (PyTorch's cumulative average, ``momentum=None``); leaves it in eval mode with its
+    momenta restored. Raises ``ValueError`` if it has no BatchNorm layer."""
+    layers = [m for m in detector.modules() if isinstance(m, torch.nn.modules.batchnorm._BatchNorm)]
+    if not layers:
+        raise ValueError("the detector has no BatchNorm layer")
+    momenta = [m.momentum for m in layers]
+    for m in layers:
+        m.reset_running_stats()
+        m.momentum = None  # cumulative average over the batches
+    detector.train()
+    with torch.no_grad():
+        for points, batch in clouds:
+            detector(points, batch)
+    detector.eval()
+    for m, momentum in zip(layers, momenta):
+        m.momentum = momentum
+
+
+def training_clouds(detector: torch.nn.Module, loop, dataset, max_curtains: int, frames: int = 400, batch: int = 16,
+                    seed: int = 0, device: torch.device | str = "cpu") -> list[tuple[torch.Tensor, int]]:
+    """Clouds as training draws them: the first ``frames`` scenes of ``dataset`` in batches of ``batch``, each cloud
+    the single-beam LiDAR + k ~ U{0..max_curtains} curtains placed by ``detector`` (eval mode: its current
+    statistics) through the active-perception ``loop``, on ``device``; the curtain counts (and any random planner)
+    from a generator seeded with ``seed``. All clouds are planned before any statistic changes. Returns
+    ``[(points (P, 5), batch_size), ...]``."""
+    n = min(frames, len(dataset))
+    if n == 0:
+        raise ValueError("the training split is empty: there is nothing to take BatchNorm statistics over")
+    gen = torch.Generator(device=device).manual_seed(seed)
+    clouds = []
+    for start in tqdm(range(0, n, batch), desc="BatchNorm statistics: training clouds", unit="batch"):
+        scenes = collate_scenes([dataset[i] for i in range(start, min(start + batch, n))]).to(device)
+        counts = torch.randint(0, max_curtains + 1, (len(scenes),), generator=gen, device=device)
+        steps = loop.run(detector, scenes.depth, scenes.camera, counts, detect_every_step=False, generator=gen, scenes=scenes)
+        clouds.append((steps[-1].points, len(scenes)))
+    return clouds
+
+
+class PopulationBatchNorm(L.Callback):
+    """At the end of ``fit``, give the detector population BatchNorm statistics (see the module docstring) and
+    save them to ``<dirpath>/population_bn.ckpt`` (the final weights, as ``last.ckpt``, with the new statistics);
+    the test sweep that follows ``fit`` then uses them. Nothing happens with ``statistics="running"``, or when
+    training stopped before ``max_steps`` (an interrupted run resumes from ``last.ckpt`` as trained).
+
+    Args:
+        statistics: ``"running"`` (keep PyTorch's running averages) or ``"population"``.
+        dirpath: where the checkpoint goes (the run's ``checkpoints`` folder).
+        frames: training frames the statistics are taken over (the first ones of the split).
+        batch: clouds per forward pass (large enough that each batch's statistics are near the population's).
+        seed: seed of the curtain counts.
+    """
+
+    def __init__(self, statistics: str = "running", dirpath: str | Path = "checkpoints", frames: int = 400,
+                 batch: int = 16, seed: int = 0) -> None:
+        if statistics not in BN_STATISTICS:
+            raise ValueError(f"bn_statistics must be one of {', '.join(BN_STATISTICS)}, got {statistics!r}")
+        if frames < 1 or batch < 2:
+            raise ValueError(f"BatchNorm population statistics need frames >= 1 and batch >= 2, got {frames} and {batch}")
+        self.statistics, self.dirpath, self.frames, self.batch, self.seed = statistics, Path(dirpath), frames, batch, seed
+        self.applied = False
+
+    def on_fit_end(self, trainer: L.Trainer, pl_module: L.LightningModule) -> None:
+        max_steps = trainer.max_steps if trainer.max_steps > 0 else None
+        if self.statistics == "running" or (max_steps is not None and trainer.global_step < max_steps):
+            return
+        datamodule = trainer.datamodule
+        clouds = training_clouds(pl_module.detector, datamodule.loop, datamodule.scenes.dataset("train"),
+                                 datamodule.max_curtains, self.frames, self.batch, self.seed, pl_module.device)
+        population_statistics(pl_module.detector, clouds)
+        self.applied = True
+        trainer.save_checkpoint(self.dirpath / "population_bn.ckpt")
+
+    def state_dict(self) -> dict:
+        return {"statistics": self.statistics, "applied": self.applied, "frames": self.frames, "batch": self.batch,
+                "seed": self.seed}

@@ -1,0 +1,85 @@
+"""Population BatchNorm statistics (``lc_active.callbacks.population_bn``): against numpy by hand, and at the end of
+a real Lightning fit (``bn_statistics=population``) against the post hoc path on its final checkpoint."""
+
+import numpy as np
+import pytest
+import torch
+
+from lc_active.callbacks.population_bn import PopulationBatchNorm, population_statistics, training_clouds
+from lc_active.train import build
+
+
+class PointNorm(torch.nn.Module):
+    """A detector-shaped module (``forward(points, batch_size)``): one BatchNorm over the points' 4 features."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.norm = torch.nn.BatchNorm1d(4, momentum=0.01)
+
+    def forward(self, points: torch.Tensor, batch_size: int) -> torch.Tensor:
+        return self.norm(points[:, 1:])
+
+
+def test_running_statistics_become_the_average_of_the_batch_statistics():
+    gen = torch.Generator().manual_seed(0)
+    # three batches of 50 points from different distributions (as clouds with 0 or 3 curtains differ)
+    batches = [torch.cat((torch.zeros(50, 1), torch.randn(50, 4, generator=gen) * scale + shift), 1)
+               for scale, shift in ((1.0, 0.0), (3.0, 2.0), (0.5, -1.0))]
+    model = PointNorm()
+    model.norm.running_mean.fill_(7.0)  # stale statistics that must be forgotten
+    population_statistics(model, [(b, 1) for b in batches])
+    feats = [b[:, 1:].numpy().astype(np.float64) for b in batches]
+    np.testing.assert_allclose(model.norm.running_mean.numpy(), np.mean([f.mean(0) for f in feats], 0), rtol=1e-5)
+    np.testing.assert_allclose(model.norm.running_var.numpy(), np.mean([f.var(0, ddof=1) for f in feats], 0), rtol=1e-5)
+    assert not model.training and model.norm.momentum == 0.01  # eval mode, its momentum restored
+    out = model(batches[1], 1)  # eval: normalised with the new statistics
+    expected = (feats[1] - model.norm.running_mean.numpy()) / np.sqrt(model.norm.running_var.numpy() + model.norm.eps)
+    np.testing.assert_allclose(out.detach().numpy(), expected, rtol=1e-4, atol=1e-5)
+
+
+def test_a_detector_without_batchnorm_is_refused():
+    with pytest.raises(ValueError, match="no BatchNorm"):
+        population_statistics(torch.nn.Linear(4, 4), [])
+
+
+def test_a_typo_in_bn_statistics_names_the_allowed_values(compose, smoke_data, tmp_path):
+    with pytest.raises(ValueError, match="bn_statistics must be one of running, population, got 'populaton'"):
+        PopulationBatchNorm("populaton")
+    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "bn_statistics=populaton"], tmp_path)
+    with pytest.raises(Exception, match="bn_statistics must be one of running, population"):
+        build(cfg)
+
+
+def batchnorm_buffers(state_dict: dict) -> dict:
+    return {k: v for k, v in state_dict.items() if k.endswith(("running_mean", "running_var", "num_batches_tracked"))}
+
+
+@pytest.mark.parametrize("statistics", ["running", "population"])
+def test_population_statistics_at_the_end_of_fit_are_those_of_the_final_weights(statistics, compose, smoke_data, tmp_path):
+    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1", f"bn_statistics={statistics}",
+                   "trainer.enable_progress_bar=false", "~callbacks.val_sweep", "trainer.limit_val_batches=0"], tmp_path)
+    datamodule, module, trainer = build(cfg)
+    trainer.fit(module, datamodule=datamodule)
+    ckpts = tmp_path / "checkpoints"
+    if statistics == "running":
+        assert not (ckpts / "population_bn.ckpt").exists()
+        return
+    last = torch.load(ckpts / "last.ckpt", map_location="cpu", weights_only=False)["state_dict"]
+    population = torch.load(ckpts / "population_bn.ckpt", map_location="cpu", weights_only=False)
+    weights = {k: v for k, v in last.items() if k not in batchnorm_buffers(last)}
+    assert all(torch.equal(population["state_dict"][k], v) for k, v in weights.items())  # the weights are unchanged
+    assert not all(torch.equal(population["state_dict"][k], v) for k, v in batchnorm_buffers(last).items())
+    # the module that the test sweep runs holds the saved statistics, in eval mode
+    assert all(torch.equal(module.state_dict()[k], v) for k, v in batchnorm_buffers(population["state_dict"]).items())
+    assert population["callbacks"]["PopulationBatchNorm"]["applied"] is True
+    # the post hoc path (benchmarks/bn_population.py) on the final checkpoint gives the same statistics, up to
+    # rounding: training-mode voxelisation shuffles the points with the global random state, which differs here
+    datamodule2, module2, _ = build(cfg)
+    datamodule2.setup("fit")
+    module2.load_state_dict(last)
+    detector = module2.detector.eval()
+    population_statistics(detector, training_clouds(detector, datamodule2.loop, datamodule2.scenes.dataset("train"),
+                                                    cfg.max_curtains, 400, 16, 0))
+    expected = {f"detector.{k}": v for k, v in batchnorm_buffers(detector.state_dict()).items()}
+    for k, v in expected.items():
+        torch.testing.assert_close(population["state_dict"][k], v, rtol=1e-4, atol=1e-5, msg=k)
