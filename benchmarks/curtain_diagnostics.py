@@ -25,16 +25,14 @@ from pathlib import Path
 import numpy as np
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from conftest import compose_config  # noqa: E402
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import compose_config, trained_loop  # noqa: E402
 
 from lc_active.callbacks.sweep import kitti_records  # noqa: E402
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.evaluation.kitti import counted_gt, evaluate  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
-from lc_active.pretrained import resolve_checkpoint  # noqa: E402
-from lc_active.train import build  # noqa: E402
 
 PLANNERS = ("oracle", "dp", "fixed_15", "random", "frontoparallel_uncertainty", "greedy_minvel")
 SUBSETS = ("seen", "missed")  # the cars with a single-beam point / the cars in range without one
@@ -57,10 +55,8 @@ def main() -> None:
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the experiment's configuration")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    cfg = compose_config([f"+experiment={args.experiment}", *args.overrides], Path("/tmp/curtain_diagnostics"))
-    datamodule, module, _ = build(cfg)
-    datamodule.setup("test")
-    module.load_state_dict(torch.load(resolve_checkpoint(args.ckpt), map_location="cpu", weights_only=False)["state_dict"])
+    cfg, datamodule, detector = trained_loop([f"+experiment={args.experiment}", *args.overrides], args.ckpt,
+                                             "/tmp/curtain_diagnostics")
     dataset = datamodule.scenes.dataset("test")
     loop = datamodule.loop
     lo, hi = torch.tensor(cfg.model.point_cloud_range[:3]), torch.tensor(cfg.model.point_cloud_range[3:])
@@ -77,7 +73,7 @@ def main() -> None:
         gen = torch.Generator().manual_seed(0)
         for start in range(0, args.frames, 4):
             scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, args.frames))])
-            steps = loop.run(module.detector, scenes.depth, scenes.camera, 3, planner=planner, generator=gen, scenes=scenes)
+            steps = loop.run(detector, scenes.depth, scenes.camera, 3, planner=planner, generator=gen, scenes=scenes)
             first, last = steps[0].points, steps[-1].points  # the loop appends returns: last = first + curtains
             records = kitti_records(scenes, steps)
             for b in range(len(scenes)):

@@ -112,7 +112,9 @@ def plan(runs: Path, main_seeds: list[int], seeds: list[int], steps: int) -> dic
     for family, overrides in TRAIN.items():
         for s in main_seeds if family == "dp3" else seeds[:1] if family in ONE_SEED else seeds:
             name = f"{family}_s{s}"
-            o = (*overrides, f"seed={s}", f"trainer.max_steps={steps}")
+            # the claims are measured on the models as trained; the BatchNorm study applies population statistics
+            # post hoc (bn_population.py) to these same checkpoints
+            o = (*overrides, "bn_statistics=running", f"seed={s}", f"trainer.max_steps={steps}")
             jobs.append(Job(name, family, s, "lc_active.train", (*o, f"hydra.run.dir={runs / name}"), o, "train", f"{name}/sweep_test.csv"))
     for s in main_seeds:
         run, calib = f"dp3_s{s}", f"calib_dp3_s{s}"
@@ -334,7 +336,8 @@ class Diff:
             return f"{self.delta:+.1f} (one seed each: spread unknown, provisional)"
         bound = "≥ " if self.provisional else "= "
         margin = abs(self.delta) - 2 * self.spread
-        verdict = f"real by {margin:.1f}" if self.real else f"not real, {-margin:.1f} short"
+        verdict = ("no difference" if self.delta == 0 == self.spread else f"real by {margin:.1f}" if self.real
+                   else f"not real, {-margin + 0.0:.1f} short")  # + 0.0: no "-0.0"
         note = "; one side has one seed: provisional" if self.provisional else ""
         return f"{self.delta:+.1f} (2 × larger std {bound}{2 * self.spread:.1f}: {verdict}{note})"
 

@@ -54,29 +54,31 @@ def batchnorm_buffers(state_dict: dict) -> dict:
     return {k: v for k, v in state_dict.items() if k.endswith(("running_mean", "running_var", "num_batches_tracked"))}
 
 
-@pytest.mark.parametrize("statistics", ["running", "population"])
-def test_population_statistics_at_the_end_of_fit_are_those_of_the_final_weights(statistics, compose, smoke_data, tmp_path):
-    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1", f"bn_statistics={statistics}",
-                   "trainer.enable_progress_bar=false", "~callbacks.val_sweep", "trainer.limit_val_batches=0"], tmp_path)
-    datamodule, module, trainer = build(cfg)
-    trainer.fit(module, datamodule=datamodule)
-    ckpts = tmp_path / "checkpoints"
-    if statistics == "running":
-        assert not (ckpts / "population_bn.ckpt").exists()
-        return
-    last = torch.load(ckpts / "last.ckpt", map_location="cpu", weights_only=False)["state_dict"]
-    population = torch.load(ckpts / "population_bn.ckpt", map_location="cpu", weights_only=False)
-    weights = {k: v for k, v in last.items() if k not in batchnorm_buffers(last)}
-    assert all(torch.equal(population["state_dict"][k], v) for k, v in weights.items())  # the weights are unchanged
-    assert not all(torch.equal(population["state_dict"][k], v) for k, v in batchnorm_buffers(last).items())
-    # the module that the test sweep runs holds the saved statistics, in eval mode
-    assert all(torch.equal(module.state_dict()[k], v) for k, v in batchnorm_buffers(population["state_dict"]).items())
+def test_population_statistics_at_the_end_of_fit_are_those_of_the_final_weights(compose, smoke_data, tmp_path):
+    def fit(statistics):
+        cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1", f"bn_statistics={statistics}",
+                       "trainer.enable_progress_bar=false", "~callbacks.val_sweep", "trainer.limit_val_batches=0"],
+                      tmp_path / statistics)
+        datamodule, module, trainer = build(cfg)
+        trainer.fit(module, datamodule=datamodule)
+        return cfg, module, torch.load(tmp_path / statistics / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
+
+    cfg, _, as_trained = fit("running")
+    _, module, population = fit("population")
+    trained = as_trained["state_dict"]
+    weights = {k: v for k, v in trained.items() if k not in batchnorm_buffers(trained)}
+    assert all(torch.equal(population["state_dict"][k], v) for k, v in weights.items())  # the same weights
+    assert population["global_step"] == as_trained["global_step"] == cfg.trainer.max_steps
+    assert population["optimizer_states"][0]["state"].keys() == as_trained["optimizer_states"][0]["state"].keys()
+    assert not all(torch.equal(population["state_dict"][k], v) for k, v in batchnorm_buffers(trained).items())
     assert population["callbacks"]["PopulationBatchNorm"]["applied"] is True
-    # the post hoc path (benchmarks/bn_population.py) on the final checkpoint gives the same statistics, up to
+    # the module that the test sweep runs holds the statistics saved in last.ckpt
+    assert all(torch.equal(module.state_dict()[k], v) for k, v in batchnorm_buffers(population["state_dict"]).items())
+    # the post hoc path (benchmarks/bn_population.py) on the as-trained checkpoint gives the same statistics, up to
     # rounding: training-mode voxelisation shuffles the points with the global random state, which differs here
     datamodule2, module2, _ = build(cfg)
     datamodule2.setup("fit")
-    module2.load_state_dict(last)
+    module2.load_state_dict(trained)
     detector = module2.detector.eval()
     population_statistics(detector, training_clouds(detector, datamodule2.loop, datamodule2.scenes.dataset("train"),
                                                     cfg.max_curtains, 400, 16, 0))

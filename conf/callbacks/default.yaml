@@ -1,5 +1,5 @@
 # AP after 0..3 curtains on the val set at every validation, after 0..eval_curtains on the test set;
-# population BatchNorm statistics (bn_statistics=population); checkpoints; LR monitor.
+# population BatchNorm statistics at the end of fit (bn_statistics); checkpoints; LR monitor.
 val_sweep:
   _target_: lc_active.callbacks.sweep.CurtainSweep
   num_curtains: ${max_curtains}
@@ -16,7 +16,7 @@ sweep:
   stages: [test]
   planner: ${planner_name}
   export_kitti: false  # true: also write <output_dir>/sweep_test_kitti/{gt,k0,k1,...}/000000.txt ... (KITTI label files)
-population_bn:  # with bn_statistics=population: BatchNorm population statistics at the end of fit
+population_bn:  # bn_statistics=population: BatchNorm population statistics at the end of fit, into last.ckpt
   _target_: lc_active.callbacks.population_bn.PopulationBatchNorm
   statistics: ${bn_statistics}
   dirpath: ${paths.output_dir}/checkpoints

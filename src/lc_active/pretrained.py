@@ -172,7 +172,7 @@ def export(run_dir: Path, name: str, test_ap: dict[str, float] | None = None, co
     PRETRAINED_DIR.mkdir(parents=True, exist_ok=True)
     out = PRETRAINED_DIR / f"{name}.ckpt"
     torch.save(small, out)
-    record["few_frame_ap"] = few_frame_ap(out)
+    record["few_frame_ap"] = few_frame_ap(out)  # evaluates the file as a user loads it, then the record keeps the result
     torch.save(small, out)
     return out
 

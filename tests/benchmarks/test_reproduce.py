@@ -44,6 +44,8 @@ def test_a_difference_is_real_only_beyond_twice_the_larger_std():
     mixed = R.diff([64.0], [60.0, 62.0])  # the known std is a lower bound of the larger one
     assert mixed.spread == pytest.approx(2**0.5) and mixed.provisional and mixed.real
     assert "not real" in str(R.diff([64.0, 66.0], [62.0, 63.0])) and "real" in str(d)
+    assert str(R.diff([1.0, 1.0], [1.0, 1.0])) == "+0.0 (2 × larger std = 0.0: no difference)"
+    assert str(R.diff([1.0, 1.0], [1.0, 1.02])).endswith("not real, 0.0 short)")  # rounds to 0.0, never "-0.0"
 
 
 def test_oracle_fraction():

@@ -12,7 +12,7 @@ final weights. The weights are unchanged.
 :func:`training_clouds` draws those inputs (the first ``frames`` training frames in batches of ``batch`` clouds,
 k ~ U{0..K} per cloud, curtains planned by the detector itself with its current statistics),
 :func:`population_statistics` sets the statistics, and :class:`PopulationBatchNorm` does both at the end of
-``fit`` (``bn_statistics=population``), so the test sweep and ``checkpoints/population_bn.ckpt`` use them.
+``fit`` (``bn_statistics=population``, the default), so the test sweep and ``checkpoints/last.ckpt`` use them.
 ``benchmarks/bn_population.py`` does the same post hoc on a finished run's checkpoint.
 """
 
@@ -75,9 +75,10 @@ def training_clouds(detector: torch.nn.Module, loop, dataset, max_curtains: int,
 
 class PopulationBatchNorm(L.Callback):
     """At the end of ``fit``, give the detector population BatchNorm statistics (see the module docstring) and
-    save them to ``<dirpath>/population_bn.ckpt`` (the final weights, as ``last.ckpt``, with the new statistics);
-    the test sweep that follows ``fit`` then uses them. Nothing happens with ``statistics="running"``, or when
-    training stopped before ``max_steps`` (an interrupted run resumes from ``last.ckpt`` as trained).
+    write ``<dirpath>/last.ckpt`` again with them (weights, optimiser and step unchanged: a run resumed from it
+    trains on as before), so the test sweep that follows ``fit`` and any later evaluation of ``last.ckpt`` use the
+    same statistics. Nothing happens with ``statistics="running"``, or when training stopped before ``max_steps``
+    (an interrupted run's ``last.ckpt`` keeps its running statistics).
 
     Args:
         statistics: ``"running"`` (keep PyTorch's running averages) or ``"population"``.
@@ -105,7 +106,7 @@ class PopulationBatchNorm(L.Callback):
                                  datamodule.max_curtains, self.frames, self.batch, self.seed, pl_module.device)
         population_statistics(pl_module.detector, clouds)
         self.applied = True
-        trainer.save_checkpoint(self.dirpath / "population_bn.ckpt")
+        trainer.save_checkpoint(self.dirpath / "last.ckpt")
 
     def state_dict(self) -> dict:
         return {"statistics": self.statistics, "applied": self.applied, "frames": self.frames, "batch": self.batch,
