@@ -166,7 +166,8 @@ def export(run_dir: Path, name: str, test_ap: dict[str, float] | None = None, co
                   test_generator=OmegaConf.to_container(cfg.data.prepare.splits.test.get("generator") or {}, resolve=True),
                   command=command, commit=commit or "unknown",
                   experiment=cfg.get("task_name"), global_step=int(ckpt["global_step"]), test_ap=dict(test_ap or {}),
-                  seed=int(cfg.seed), torch=str(torch.__version__))  # a str: Lightning loads weights_only
+                  seed=int(cfg.seed), torch=str(torch.__version__),  # a str: Lightning loads weights_only
+                  bn_statistics=str(cfg.get("bn_statistics") or "running"))  # a run from before the setting: running
     small = {k: ckpt[k] for k in ("epoch", "global_step", "pytorch-lightning_version", "state_dict", "hparams_name", "hyper_parameters") if k in ckpt}
     small["lc_active"] = record
     PRETRAINED_DIR.mkdir(parents=True, exist_ok=True)
@@ -192,7 +193,8 @@ def main(argv: list[str] | None = None) -> None:
     for name in available():
         rec = read_record(name)
         aps = ", ".join(f"{k} {v:.1f}" for k, v in rec["test_ap"].items())
-        print(f"{name}: step {rec['global_step']}, commit {rec['commit']}, test AP: {aps or 'not recorded'}\n  made by: {rec['command']}")
+        print(f"{name}: step {rec['global_step']}, commit {rec['commit']}, BatchNorm statistics "
+              f"{rec.get('bn_statistics', 'running')}, test AP: {aps or 'not recorded'}\n  made by: {rec['command']}")
     if not available():
         print("no shipped models", file=sys.stderr)
 

@@ -1,0 +1,3 @@
+- ckpt_path=synthetic_3curtains
+- +experiment=synthetic_3curtains
+- callbacks=default

@@ -1,0 +1,1 @@
+- +experiment=synthetic_3curtains
