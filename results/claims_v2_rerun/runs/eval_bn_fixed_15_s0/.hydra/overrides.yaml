@@ -1,0 +1,3 @@
+- +experiment=synthetic_fixed_15
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/fixed_15_s0/checkpoints/population_bn.ckpt

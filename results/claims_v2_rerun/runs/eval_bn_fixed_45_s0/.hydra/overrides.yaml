@@ -1,0 +1,3 @@
+- +experiment=synthetic_fixed_45
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/fixed_45_s0/checkpoints/population_bn.ckpt

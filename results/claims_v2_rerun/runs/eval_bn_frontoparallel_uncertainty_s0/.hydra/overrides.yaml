@@ -1,0 +1,3 @@
+- +experiment=synthetic_frontoparallel_uncertainty
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/frontoparallel_uncertainty_s0/checkpoints/population_bn.ckpt

@@ -1,0 +1,3 @@
+- +experiment=synthetic_greedy_minvel
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/greedy_minvel_s1/checkpoints/population_bn.ckpt

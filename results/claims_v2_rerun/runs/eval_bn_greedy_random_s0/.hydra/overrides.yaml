@@ -1,0 +1,3 @@
+- +experiment=synthetic_greedy_random
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/greedy_random_s0/checkpoints/population_bn.ckpt

@@ -1,0 +1,4 @@
+- +experiment=synthetic_noise10
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/noise10_trained_s0/checkpoints/population_bn.ckpt

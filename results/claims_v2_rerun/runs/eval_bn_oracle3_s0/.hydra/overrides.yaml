@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- planner=oracle
+- task_name=synthetic_oracle3
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=results/claims_v2_rerun/runs/oracle3_s0/checkpoints/population_bn.ckpt
