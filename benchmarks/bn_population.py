@@ -5,7 +5,7 @@
 
 The post hoc form of ``bn_statistics=population`` (``lc_active/callbacks/population_bn.py``, which says why): it
 replaces every BatchNorm layer's running mean and variance of a finished run's checkpoint by the average statistics
-of its training inputs (the first ``--frames`` training frames, k ~ U{0..K} per cloud, curtains planned by the
+of its training inputs (``--frames`` training frames spread evenly over the split, k ~ U{0..K} per cloud, curtains planned by the
 checkpoint itself with its own statistics, batches of ``--batch`` clouds). The weights are unchanged. It writes a
 checkpoint that ``lc_active.evaluate`` reads like any other (``ckpt_path=...``).
 """

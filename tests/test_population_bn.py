@@ -85,3 +85,26 @@ def test_population_statistics_at_the_end_of_fit_are_those_of_the_final_weights(
     expected = {f"detector.{k}": v for k, v in batchnorm_buffers(detector.state_dict()).items()}
     for k, v in expected.items():
         torch.testing.assert_close(population["state_dict"][k], v, rtol=1e-4, atol=1e-5, msg=k)
+
+
+def test_the_clouds_are_spread_over_the_training_split(compose, smoke_data, tmp_path):
+    class Recorded(list):
+        """A dataset that records which scenes are read."""
+
+        def __init__(self, dataset):
+            super().__init__(dataset[i] for i in range(len(dataset)))
+            self.read = []
+
+        def __getitem__(self, i):
+            self.read.append(i)
+            return super().__getitem__(i)
+
+    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1"], tmp_path)
+    datamodule, module, _ = build(cfg)
+    datamodule.setup("fit")
+    dataset = Recorded(datamodule.scenes.dataset("train"))  # 4 frames
+    clouds = training_clouds(module.detector, datamodule.loop, dataset, 3, frames=2, batch=2)
+    assert dataset.read == [0, 2] and [b for _, b in clouds] == [2]  # not the first two: one street in a real dataset
+    dataset.read.clear()
+    clouds = training_clouds(module.detector, datamodule.loop, dataset, 3, frames=400, batch=3)
+    assert dataset.read == [0, 1, 2, 3] and [b for _, b in clouds] == [3, 1]  # all of a small split, in order

@@ -9,8 +9,8 @@ and curtains lower AP. The remedy (known as "precise BatchNorm") replaces every 
 the average statistics of many batches of the training input distribution, drawn as training draws them, with the
 final weights. The weights are unchanged.
 
-:func:`training_clouds` draws those inputs (the first ``frames`` training frames in batches of ``batch`` clouds,
-k ~ U{0..K} per cloud, curtains planned by the detector itself with its current statistics),
+:func:`training_clouds` draws those inputs (``frames`` training frames spread evenly over the split, in batches of
+``batch`` clouds, k ~ U{0..K} per cloud, curtains planned by the detector itself with its current statistics),
 :func:`population_statistics` sets the statistics, and :class:`PopulationBatchNorm` does both at the end of
 ``fit`` (``bn_statistics=population``, the default), so the test sweep and ``checkpoints/last.ckpt`` use them.
 ``benchmarks/bn_population.py`` does the same post hoc on a finished run's checkpoint.
@@ -55,7 +55,9 @@ def population_statistics(detector: torch.nn.Module, clouds: list[tuple[torch.Te
 
 def training_clouds(detector: torch.nn.Module, loop, dataset, max_curtains: int, frames: int = 400, batch: int = 16,
                     seed: int = 0, device: torch.device | str = "cpu") -> list[tuple[torch.Tensor, int]]:
-    """Clouds as training draws them: the first ``frames`` scenes of ``dataset`` in batches of ``batch``, each cloud
+    """Clouds as training draws them: ``frames`` scenes of ``dataset`` spread evenly over it (every one if it has no
+    more; real datasets are ordered by world and sequence, so the first ones would be one street), in batches of
+    ``batch``, each cloud
     the single-beam LiDAR + k ~ U{0..max_curtains} curtains placed by ``detector`` (eval mode: its current
     statistics) through the active-perception ``loop``, on ``device``; the curtain counts (and any random planner)
     from a generator seeded with ``seed``. All clouds are planned before any statistic changes. Returns
@@ -63,10 +65,11 @@ def training_clouds(detector: torch.nn.Module, loop, dataset, max_curtains: int,
     n = min(frames, len(dataset))
     if n == 0:
         raise ValueError("the training split is empty: there is nothing to take BatchNorm statistics over")
+    index = [i * len(dataset) // n for i in range(n)]
     gen = torch.Generator(device=device).manual_seed(seed)
     clouds = []
     for start in tqdm(range(0, n, batch), desc="BatchNorm statistics: training clouds", unit="batch"):
-        scenes = collate_scenes([dataset[i] for i in range(start, min(start + batch, n))]).to(device)
+        scenes = collate_scenes([dataset[i] for i in index[start:start + batch]]).to(device)
         counts = torch.randint(0, max_curtains + 1, (len(scenes),), generator=gen, device=device)
         steps = loop.run(detector, scenes.depth, scenes.camera, counts, detect_every_step=False, generator=gen, scenes=scenes)
         clouds.append((steps[-1].points, len(scenes)))
@@ -83,7 +86,7 @@ class PopulationBatchNorm(L.Callback):
     Args:
         statistics: ``"running"`` (keep PyTorch's running averages) or ``"population"``.
         dirpath: where the checkpoint goes (the run's ``checkpoints`` folder).
-        frames: training frames the statistics are taken over (the first ones of the split).
+        frames: training frames the statistics are taken over (spread evenly over the split).
         batch: clouds per forward pass (large enough that each batch's statistics are near the population's).
         seed: seed of the curtain counts.
     """
