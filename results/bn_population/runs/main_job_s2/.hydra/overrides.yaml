@@ -1,0 +1,2 @@
+- +experiment=synthetic_3curtains
+- seed=2
