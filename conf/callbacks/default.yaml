@@ -19,7 +19,6 @@ sweep:
 population_bn:  # bn_statistics=population: BatchNorm population statistics at the end of fit, into last.ckpt
   _target_: lc_active.callbacks.population_bn.PopulationBatchNorm
   statistics: ${bn_statistics}
-  dirpath: ${paths.output_dir}/checkpoints
   frames: 400
   batch: 16
 checkpoint:

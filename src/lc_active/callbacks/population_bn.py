@@ -57,10 +57,9 @@ def training_clouds(detector: torch.nn.Module, loop, dataset, max_curtains: int,
                     seed: int = 0, device: torch.device | str = "cpu") -> list[tuple[torch.Tensor, int]]:
     """Clouds as training draws them: ``frames`` scenes of ``dataset`` spread evenly over it (every one if it has no
     more; real datasets are ordered by world and sequence, so the first ones would be one street), in batches of
-    ``batch``, each cloud
-    the single-beam LiDAR + k ~ U{0..max_curtains} curtains placed by ``detector`` (eval mode: its current
-    statistics) through the active-perception ``loop``, on ``device``; the curtain counts (and any random planner)
-    from a generator seeded with ``seed``. All clouds are planned before any statistic changes. Returns
+    ``batch``, each cloud the single-beam LiDAR + k ~ U{0..max_curtains} curtains placed by ``detector`` (eval mode:
+    its current statistics) through the active-perception ``loop``, on ``device``; the curtain counts (and any random
+    planner) from a generator seeded with ``seed``. All clouds are planned before any statistic changes. Returns
     ``[(points (P, 5), batch_size), ...]``."""
     n = min(frames, len(dataset))
     if n == 0:
@@ -78,38 +77,37 @@ def training_clouds(detector: torch.nn.Module, loop, dataset, max_curtains: int,
 
 class PopulationBatchNorm(L.Callback):
     """At the end of ``fit``, give the detector population BatchNorm statistics (see the module docstring) and
-    write ``<dirpath>/last.ckpt`` again with them (weights, optimiser and step unchanged: a run resumed from it
+    write the trainer's ``ModelCheckpoint`` ``last.ckpt`` again with them (weights, optimiser and step unchanged: a run resumed from it
     trains on as before), so the test sweep that follows ``fit`` and any later evaluation of ``last.ckpt`` use the
     same statistics. Nothing happens with ``statistics="running"``, or when training stopped before ``max_steps``
     (an interrupted run's ``last.ckpt`` keeps its running statistics).
 
     Args:
         statistics: ``"running"`` (keep PyTorch's running averages) or ``"population"``.
-        dirpath: where the checkpoint goes (the run's ``checkpoints`` folder).
         frames: training frames the statistics are taken over (spread evenly over the split).
         batch: clouds per forward pass (large enough that each batch's statistics are near the population's).
         seed: seed of the curtain counts.
     """
 
-    def __init__(self, statistics: str = "running", dirpath: str | Path = "checkpoints", frames: int = 400,
-                 batch: int = 16, seed: int = 0) -> None:
+    def __init__(self, statistics: str = "running", frames: int = 400, batch: int = 16, seed: int = 0) -> None:
         if statistics not in BN_STATISTICS:
             raise ValueError(f"bn_statistics must be one of {', '.join(BN_STATISTICS)}, got {statistics!r}")
         if frames < 1 or batch < 2:
             raise ValueError(f"BatchNorm population statistics need frames >= 1 and batch >= 2, got {frames} and {batch}")
-        self.statistics, self.dirpath, self.frames, self.batch, self.seed = statistics, Path(dirpath), frames, batch, seed
+        self.statistics, self.frames, self.batch, self.seed = statistics, frames, batch, seed
         self.applied = False
 
     def on_fit_end(self, trainer: L.Trainer, pl_module: L.LightningModule) -> None:
-        max_steps = trainer.max_steps if trainer.max_steps > 0 else None
-        if self.statistics == "running" or (max_steps is not None and trainer.global_step < max_steps):
+        if self.statistics == "running" or trainer.global_step < trainer.max_steps:  # max_steps -1: no step budget
             return
         datamodule = trainer.datamodule
         clouds = training_clouds(pl_module.detector, datamodule.loop, datamodule.scenes.dataset("train"),
                                  datamodule.max_curtains, self.frames, self.batch, self.seed, pl_module.device)
         population_statistics(pl_module.detector, clouds)
         self.applied = True
-        trainer.save_checkpoint(self.dirpath / "last.ckpt")
+        checkpoint = trainer.checkpoint_callback
+        if checkpoint is not None and checkpoint.dirpath is not None:  # the file a resume or an evaluation reads
+            trainer.save_checkpoint(Path(checkpoint.dirpath) / f"{checkpoint.CHECKPOINT_NAME_LAST}{checkpoint.FILE_EXTENSION}")
 
     def state_dict(self) -> dict:
         return {"statistics": self.statistics, "applied": self.applied, "frames": self.frames, "batch": self.batch,
