@@ -28,6 +28,9 @@ eval_curtains: 10        # the curtain sweep evaluates AP after 0..eval_curtains
 uncertainty_reduce: mean # entropy over anchor rotations: mean (paper) | max
 utility: entropy         # what the planner maximises: entropy (paper) | visibility (+ prior entropy where unobserved)
 prior_occupancy: null    # p0 of the visibility utility (conf/experiment/synthetic_visibility.yaml)
+beam_visibility: column  # what a LiDAR beam observes for the visibility utility: column (every cell it crosses) | slab (objects taller than the beam there; lc_active.visibility)
+occlusion: false         # slab model: cells behind a LiDAR return count as occluded (nothing to gain) instead of unobserved
+object_height_m: [1.38, 1.75]  # heights of the cars the slab model looks for, uniform (the generator's car_height; docs/streets.md)
 calibration: null        # planner's map from sigmoid(scale*logit + bias): null (paper: raw sigmoid) | {scale: S, bias: B} (Platt scaling, benchmarks/calibration.py; conf/experiment/synthetic_visibility_calibrated.yaml)
 return_feature: intensity  # feature channel of curtain returns: intensity (paper) | one (as LiDAR; an ablation)
 bn_statistics: frozen  # BatchNorm statistics: frozen (population statistics taken at the end of the warm-up and kept by every later training step: training, curtain planning and evaluation normalise alike; the default since results/findability.md) | population (re-estimated over the training inputs at the end of fit; the test sweep and checkpoints/last.ckpt use them) | running (PyTorch's running averages, as trained); lc_active/callbacks/population_bn.py

@@ -1,4 +1,4 @@
-"""Observed cells and the visibility-aware utility, against hand-worked grids."""
+"""Observed cells, the beam's slab, and the visibility-aware utility, against hand-worked grids and geometry."""
 
 import math
 
@@ -7,7 +7,7 @@ import torch
 
 from lc_active.geometry.bev import BevGrid
 from lc_active.uncertainty import binary_entropy_bits
-from lc_active.visibility import observed_cells, visibility_utility
+from lc_active.visibility import observed_cells, unobserved_share, visibility_utility
 
 GRID = BevGrid(x0=-4.0, z0=0.0, dx=1.0, dz=1.0, nx=9, nz=12)  # cells centred at x = -4..4, z = 0..11
 
@@ -44,11 +44,59 @@ def test_visibility_utility_keeps_entropy_and_floors_unobserved_cells_at_the_pri
     h0 = -(p0 * math.log2(p0) + (1 - p0) * math.log2(1 - p0))
     entropy = torch.tensor([[[0.0, 0.5], [0.001, 0.9]]])
     observed = torch.tensor([[[True, False], [False, True]]])
-    out = visibility_utility(entropy, observed, p0)
+    out = visibility_utility(entropy, ~observed, p0)
     assert out.flatten().tolist() == pytest.approx([0.0, 0.5, h0, 0.9])
+    # a cell a quarter unobserved keeps the entropy of the prior's quarter, p0 / 4
+    share = torch.tensor([[[0.0, 0.25], [0.25, 1.0]]])
+    h4 = -(p0 / 4 * math.log2(p0 / 4) + (1 - p0 / 4) * math.log2(1 - p0 / 4))
+    assert visibility_utility(entropy, share, p0).flatten().tolist() == pytest.approx([0.0, 0.5, h4, 0.9])
     assert float(binary_entropy_bits(torch.tensor(p0))) == pytest.approx(h0)
     with pytest.raises(ValueError, match="prior_occupancy"):
         visibility_utility(entropy, observed, 0.0)
+
+
+def test_a_pitched_beam_leaves_the_cars_under_it_unobserved_by_their_height():
+    """A body pitched nose up by theta over flat ground: its horizontal beam, 0.3 m below a camera 1.65 m up, is
+    h(x) = 1.35 cos(theta) + x sin(theta) above the road at ego x metres ahead. A car in a cell the beam crosses at
+    height h was seen unless it is lower than h: the unobserved share is P(height < h) for U(1.5, 2.0) heights,
+    so between its values at the cell's near and far edge; the return's cell is observed, cells behind it not."""
+    theta = math.atan(0.05)
+    ground = torch.tensor([[math.sin(theta), 0.0, math.cos(theta), 1.65 * math.cos(theta)]], dtype=torch.float64)
+    origin = (0.0, 0.0, -0.3)
+    far = 10.0
+    end = torch.tensor([[0, far, 0.0, -0.3, 1.0]], dtype=torch.float64)  # a return straight ahead, on the beam
+    lo, hi = 1.5, 2.0
+    share = unobserved_share(end, 1, GRID, ground=ground, object_height_m=(lo, hi), lidar_origin=origin)[0, 4]
+
+    def expected(x):
+        h = (x * math.sin(theta) + 1.35 * math.cos(theta))
+        return min(max((h - lo) / (hi - lo), 0.0), 1.0)
+
+    for j in range(int(far)):
+        assert expected(max(j - 0.5, 0.0)) - 1e-6 <= float(share[j]) <= expected(j + 0.5) + 1e-6, j
+    assert float(share[3]) == 0.0 and float(share[9]) > 0.5  # h = 1.35 + 0.15 at 3 m: every car is taller
+    assert float(share[int(far)]) == 0.0 and (share[int(far) + 1 :] == 1.0).all()
+    # a level body: the same beam stays at 1.35 m and observes every cell it crosses, as the column model
+    level = torch.tensor([[0.0, 0.0, 1.0, 1.65]], dtype=torch.float64)
+    flat = unobserved_share(end, 1, GRID, ground=level, object_height_m=(lo, hi), lidar_origin=origin)
+    assert torch.equal(flat == 0, observed_cells(end, 1, GRID))
+    with pytest.raises(ValueError, match="object_height_m"):
+        unobserved_share(end, 1, GRID, ground=level, object_height_m=(2.0, 1.5))
+    # with occlusion the cells behind the return, on its ray, have nothing left to gain; the rest is unchanged
+    occluded = unobserved_share(end, 1, GRID, ground=ground, object_height_m=(lo, hi), lidar_origin=origin, occlusion=True)
+    assert (occluded[0, 4, int(far):] == 0).all()
+    assert torch.equal(occluded[0, 4, : int(far)], share[: int(far)])
+    assert (occluded[0, [0, 1, 2, 3, 5, 6, 7, 8]] == 1).all()
+
+
+def test_the_slab_model_needs_ground_planes():
+    from lc_active.active import ActivePerception
+
+    loop = ActivePerception(None, None, None, utility="visibility", prior_occupancy=0.01, beam_visibility="slab")
+    with pytest.raises(ValueError, match="ground planes"):
+        loop._slab(None, torch.zeros(1, 2, 2))
+    with pytest.raises(ValueError, match="beam_visibility"):
+        ActivePerception(None, None, None, beam_visibility="cone")
 
 
 def test_unknown_return_feature_is_rejected():

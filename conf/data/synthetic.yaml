@@ -15,6 +15,7 @@ train_dataset:
   worlds: [avenue, oldtown, suburb, arterial]
   variations: [clone]
   scale: ${..prepare.generator.scale}
+  ground_up_axis: z  # the generator's extrinsics: level frame at the ego's foot, z up (Scene.ground)
 val_dataset:
   _target_: lc_active.data.vkitti.VKittiDataset
   _partial_: true
@@ -22,6 +23,7 @@ val_dataset:
   worlds: [avenue_val, oldtown_val, suburb_val, arterial_val]
   variations: [clone]
   scale: ${..prepare.generator.scale}
+  ground_up_axis: ${..train_dataset.ground_up_axis}
 test_dataset:
   _target_: lc_active.data.vkitti.VKittiDataset
   _partial_: true
@@ -29,6 +31,7 @@ test_dataset:
   worlds: [test]
   variations: [clone]
   scale: ${..prepare.generator.scale}
+  ground_up_axis: ${..train_dataset.ground_up_axis}
 prepare:
   _target_: lc_active.data.synthetic.ensure_synthetic_dataset
   _partial_: true

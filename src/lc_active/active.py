@@ -31,7 +31,7 @@ from lc_active.planning.factory import make_planner
 from lc_active.sensors.curtain import CurtainSimulator
 from lc_active.sensors.noise import CurtainNoise
 from lc_active.uncertainty import uncertainty_map
-from lc_active.visibility import observed_cells, visibility_utility
+from lc_active.visibility import unobserved_share, visibility_utility
 
 __all__ = ["ActivePerception", "Step", "STAGES", "build_loop"]
 
@@ -80,6 +80,12 @@ class ActivePerception:
         utility: what the planner maximises: ``"entropy"`` (the paper) or ``"visibility"`` (entropy, and the
             prior's entropy in cells no sensor has observed; see ``lc_active.visibility``).
         prior_occupancy: p0 of the visibility utility (required with ``utility="visibility"``).
+        beam_visibility: what a LiDAR beam observes for the visibility utility: ``"column"`` (every cell it
+            crosses, whole) or ``"slab"`` (only objects taller than the beam's height above the ground there;
+            needs the scenes' ground planes, :attr:`lc_active.data.scene.Scene.ground`).
+        object_height_m: (lo, hi) the heights of the objects the planner looks for, uniform (``"slab"`` only).
+        occlusion: with ``"slab"``, cells behind a LiDAR return count as nothing left to gain (a curtain there
+            would see the returning surface instead) rather than unobserved.
         return_feature: the feature channel of fused curtain returns: ``"intensity"`` (the paper) or
             ``"one"`` (1.0, as LiDAR points; an ablation of how returns enter the detector).
         calibration: ``None`` (the paper: the map is the entropy of ``sigmoid(logit)``) or ``{scale, bias}``
@@ -98,6 +104,9 @@ class ActivePerception:
         prior_occupancy: float | None = None,
         return_feature: str = "intensity",
         calibration=None,
+        beam_visibility: str = "column",
+        object_height_m: tuple[float, float] = (1.38, 1.75),
+        occlusion: bool = False,
     ) -> None:
         if return_feature not in ("intensity", "one"):
             raise ValueError(f"return_feature must be 'intensity' or 'one', got {return_feature!r}")
@@ -105,6 +114,8 @@ class ActivePerception:
             raise ValueError(f"utility must be 'entropy' or 'visibility', got {utility!r}")
         if utility == "visibility" and prior_occupancy is None:
             raise ValueError("utility='visibility' needs prior_occupancy (the prior chance that a map cell holds an object)")
+        if beam_visibility not in ("column", "slab"):
+            raise ValueError(f"beam_visibility must be 'column' or 'slab', got {beam_visibility!r}")
         self.lidar = lidar
         self.simulator = simulator
         self.planner = planner
@@ -114,6 +125,9 @@ class ActivePerception:
         self.prior_occupancy = prior_occupancy
         self.return_feature = return_feature
         self.calibration = as_calibration(calibration)
+        self.beam_visibility = beam_visibility
+        self.object_height_m = tuple(float(h) for h in object_height_m)
+        self.occlusion = bool(occlusion)
 
     @property
     def device_model(self):
@@ -174,8 +188,9 @@ class ActivePerception:
             generator: random source for random planners and noise.
             planner, noise: override the loop's planner / noise for this call (``noise=None`` = no noise).
             scenes: the batch's ``SceneBatch`` (``depth`` must be its depth), handed to the planner; only
-                planners that use ground truth (the oracles) need it. The planner also gets the step's
-                detections (decoded for it when ``detect_every_step`` is False and it ``needs_detections``).
+                planners that use ground truth (the oracles) and the slab visibility (its ground planes) need it.
+                The planner also gets the step's detections (decoded for it when ``detect_every_step`` is False
+                and it ``needs_detections``).
         Returns:
             K_max + 1 ``Step`` records; ``steps[k].points`` is the cloud after k curtains, and for per-sample
             counts ``steps[-1].points`` holds, for every sample b, its cloud after exactly k_b curtains.
@@ -193,6 +208,7 @@ class ActivePerception:
             with self._timer(timings, "lidar", sync):
                 points = self.initial_points(depth, camera)
             lidar_points, executed = points, []  # what the visibility utility counts as observed
+            slab = self._slab(scenes, depth) if self.utility == "visibility" and self.beam_visibility == "slab" else {}
             steps = []
             for k in range(k_max + 1):
                 step = Step(points=points, timings=timings)
@@ -214,8 +230,8 @@ class ActivePerception:
                         step.uncertainty, step.grid = uncertainty_map(logits, detector.anchors, self.uncertainty_reduce)
                         step.utility = step.uncertainty
                         if self.utility == "visibility":
-                            seen = observed_cells(lidar_points, batch, step.grid, executed)
-                            step.utility = visibility_utility(step.uncertainty, seen, self.prior_occupancy)
+                            unseen = unobserved_share(lidar_points, batch, step.grid, executed, **slab)
+                            step.utility = visibility_utility(step.uncertainty, unseen, self.prior_occupancy)
                     with self._timer(timings, "planning", sync):
                         plan = planner.plan(step.utility, step.grid, generator=generator, scenes=scenes,
                                             cloud=points[lidar_points.shape[0]:],  # the curtain returns so far
@@ -239,6 +255,18 @@ class ActivePerception:
             detector.train(was_training)
 
 
+    def _slab(self, scenes, depth: torch.Tensor) -> dict:
+        """The slab model's arguments of :func:`unobserved_share` (ego-frame ground planes, the LiDAR's origin)."""
+        if scenes is None or scenes.ground is None:
+            raise ValueError("beam_visibility='slab' needs the scenes' ground planes: pass scenes= to run() and read "
+                             "a dataset that has them (VKittiDataset(ground_up_axis=...), as conf/data/synthetic.yaml "
+                             "does), or use beam_visibility='column'")  # fmt: skip
+        ground = scenes.ground.to(device=depth.device, dtype=torch.float64)
+        origin = cam_to_ego(torch.tensor([0.0, float(getattr(self.lidar, "origin_y_m", 0.0)), 0.0], dtype=torch.float64))
+        return dict(ground=torch.cat((cam_to_ego(ground[:, :3]), ground[:, 3:]), dim=1), object_height_m=self.object_height_m,
+                    lidar_origin=tuple(origin.tolist()), occlusion=self.occlusion)  # fmt: skip
+
+
 def build_loop(cfg: Any, planner_cfg: Any | None = None) -> ActivePerception:
     """The loop a run's configuration describes: LiDAR + curtain simulator + planner sharing one light-curtain
     device, with the run's noise, utility, prior, return feature and calibration (``cfg``: a composed
@@ -251,4 +279,6 @@ def build_loop(cfg: Any, planner_cfg: Any | None = None) -> ActivePerception:
     noise = CurtainNoise.preset(cfg.noise) if cfg.noise else None
     return ActivePerception(instantiate(cfg.lidar), simulator, planner, noise, cfg.uncertainty_reduce,
                             cfg.get("utility") or "entropy", cfg.get("prior_occupancy"),
-                            cfg.get("return_feature") or "intensity", cfg.get("calibration"))
+                            cfg.get("return_feature") or "intensity", cfg.get("calibration"),
+                            cfg.get("beam_visibility") or "column", tuple(cfg.get("object_height_m") or (1.38, 1.75)),
+                            bool(cfg.get("occlusion")))

@@ -37,9 +37,12 @@ def synthetic(tmp_path):
 
 def test_manifest_records_the_checksum_of_every_file_the_reader_reads(synthetic):
     files = json.loads((synthetic / "manifest_train.json").read_text())["files"]
-    expected = [f"vkitti_1.3.1_depthgt/train/clone/{i:05d}.png" for i in range(3)] + ["vkitti_1.3.1_motgt/train_clone.txt"]
+    expected = [f"vkitti_1.3.1_depthgt/train/clone/{i:05d}.png" for i in range(3)] + [
+        "vkitti_1.3.1_motgt/train_clone.txt", "vkitti_1.3.1_extrinsicsgt/train_clone.txt"]
     assert sorted(files) == sorted(expected)
     assert all(files[rel] == sha256_file(synthetic / rel) for rel in expected)
+    # a dataset that reads the poses checks their file too
+    assert VKittiDataset(synthetic, ["train"], ["clone"], scale=0.25, ground_up_axis="z").check_files().hashed == 5
 
 
 def test_truncated_synthetic_png_is_named_with_the_command_that_regenerates_it(synthetic):

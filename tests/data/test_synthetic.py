@@ -2,6 +2,7 @@
 
 import json
 import math
+from dataclasses import asdict
 
 import numpy as np
 import pytest
@@ -22,6 +23,7 @@ from lc_active.data.synthetic import (
     raycast,
 )
 from lc_active.data.vkitti import VKittiDataset, occlusion_level
+from lc_active.errors import CorruptDataError
 from lc_active.geometry.camera import PinholeCamera
 from lc_active.geometry.frames import cam_to_ego
 
@@ -212,3 +214,34 @@ def test_a_single_beam_at_lidar_height_sees_only_the_cabin_of_a_car():
             assert (along[beam].max() - along[beam].min()) <= 0.6 * lab["l3d"] + 0.05
             assert along[body].abs().max() >= lab["l3d"] / 2 - 0.15  # a pixel at 25 m spans 7 cm
     assert n_cars >= 3
+
+
+def test_extrinsics_give_the_ground_plane_under_the_tilted_rig(tmp_path):
+    """The reader's ground plane (from the written world->camera matrices) against the rendered road: every
+    ground pixel, back-projected from its depth, lies on it (flat ground, a pitching and rolling body); and a
+    split made before the poses were written gets the same file back, without re-rendering."""
+    cfg = GeneratorConfig(scale=0.25, pitch_offset_deg=0.5, pitch_std_deg=1.5, roll_std_deg=2.0)
+    frames = 3
+    ensure_synthetic_dataset(tmp_path, {"w": {"frames": frames, "seed": 7}}, asdict(cfg))
+    ds = VKittiDataset(tmp_path, worlds=["w"], variations=["clone"], scale=cfg.scale, ground_up_axis="z")
+    cam = cfg.camera()
+    heights = []
+    for i in range(frames):
+        scene, f = ds[i], generate_frame(cfg, 7, i)
+        n, d = scene.ground[:3].double(), float(scene.ground[3])
+        assert float(n.norm()) == pytest.approx(1.0, abs=1e-6)
+        v, u = torch.nonzero(f.ground, as_tuple=True)
+        z = f.depth[v, u].double()
+        pts = torch.stack(((u + 0.5 - cam.cx) / cam.fx * z, (v + 0.5 - cam.cy) / cam.fy * z, z), dim=1)
+        heights.append((pts @ n + d).abs().max())
+        assert float(heights[-1]) < 1e-3 * float(z.max())  # float32 depth
+        assert d == pytest.approx(cfg.camera_height, abs=0.01)  # the camera above the level ground, tilted body
+    assert VKittiDataset(tmp_path, worlds=["w"], variations=["clone"], scale=cfg.scale)[0].ground is None
+    extrinsics = tmp_path / "vkitti_1.3.1_extrinsicsgt" / "w_clone.txt"
+    written = extrinsics.read_text()
+    extrinsics.unlink()
+    ensure_synthetic_dataset(tmp_path, {"w": {"frames": frames, "seed": 7}}, asdict(cfg))
+    assert extrinsics.read_text() == written
+    extrinsics.write_text(written.replace(" 0 0 0 1\n", " 0 0 1\n", 1))
+    with pytest.raises(CorruptDataError, match="columns"):
+        VKittiDataset(tmp_path, worlds=["w"], variations=["clone"], scale=cfg.scale, ground_up_axis="z")

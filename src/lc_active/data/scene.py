@@ -44,6 +44,9 @@ class Scene:
             resolution (1.0 for real Virtual KITTI 1242x375 and SYNTHIA-AL 640x480; 0.5 for the synthetic
             default, rendered at 621x188 with VKITTI's intrinsics halved). The evaluation divides 2D boxes
             by it, so difficulty thresholds are applied in native pixels.
+        ground: ``None`` or (4,) float32 the ground plane under the vehicle in the camera frame, ``(n, d)`` with
+            the unit normal ``n`` pointing up: a camera-frame point ``p`` is ``n . p + d`` metres above it (from
+            the frame's extrinsics: the vehicle's attitude, as an IMU measures it, and the camera's height).
     """
 
     depth: torch.Tensor
@@ -56,6 +59,7 @@ class Scene:
     alpha: torch.Tensor
     frame_id: str
     image_scale: float = 1.0
+    ground: torch.Tensor | None = None
 
     def __post_init__(self) -> None:
         scale = self.image_scale
@@ -75,6 +79,8 @@ class Scene:
                 raise ValueError(
                     f"frame {self.frame_id}: {field} has shape {tuple(t.shape)}, expected {(m, *tail)} for {m} objects"
                 )
+        if self.ground is not None and tuple(self.ground.shape) != (4,):
+            raise ValueError(f"frame {self.frame_id}: ground has shape {tuple(self.ground.shape)}, expected (4,)")
 
     def to(self, device: torch.device | str) -> "Scene":
         """A copy with all tensors on ``device``."""
@@ -86,6 +92,7 @@ class Scene:
             truncated=self.truncated.to(device),
             occluded=self.occluded.to(device),
             alpha=self.alpha.to(device),
+            ground=None if self.ground is None else self.ground.to(device),
         )
 
 
@@ -100,6 +107,7 @@ class SceneBatch:
         names: per-sample lists of class names.
         frame_ids: B frame names.
         image_scale: the scenes' common :attr:`Scene.image_scale` (resolution relative to native).
+        ground: (B, 4) the scenes' :attr:`Scene.ground` planes (camera frame), or ``None`` if any scene has none.
     """
 
     depth: torch.Tensor
@@ -112,6 +120,7 @@ class SceneBatch:
     alpha: list[torch.Tensor]
     frame_ids: list[str]
     image_scale: float = 1.0
+    ground: torch.Tensor | None = None
 
     def __len__(self) -> int:
         return self.depth.shape[0]
@@ -126,6 +135,7 @@ class SceneBatch:
             truncated=[t.to(device) for t in self.truncated],
             occluded=[t.to(device) for t in self.occluded],
             alpha=[t.to(device) for t in self.alpha],
+            ground=None if self.ground is None else self.ground.to(device),
         )
 
     def pin_memory(self) -> "SceneBatch":
@@ -138,6 +148,7 @@ class SceneBatch:
             truncated=[t.pin_memory() for t in self.truncated],
             occluded=[t.pin_memory() for t in self.occluded],
             alpha=[t.pin_memory() for t in self.alpha],
+            ground=None if self.ground is None else self.ground.pin_memory(),
         )
 
 
@@ -168,4 +179,5 @@ def collate_scenes(scenes: list[Scene]) -> SceneBatch:
         alpha=[s.alpha for s in scenes],
         frame_ids=[s.frame_id for s in scenes],
         image_scale=float(scenes[0].image_scale),
+        ground=torch.stack([s.ground for s in scenes]) if all(s.ground is not None for s in scenes) else None,
     )

@@ -47,7 +47,7 @@ from tqdm import tqdm
 
 from lc_active.data.check import sha256_file
 from lc_active.data.relief import Rig, RoadSurface, sample_cross_section, sample_profile, sample_rig, surface_frame
-from lc_active.data.vkitti import MOT_COLUMNS, VKITTI_CAMERA, occlusion_level, write_depth_png_cm
+from lc_active.data.vkitti import EXTRINSICS_COLUMNS, MOT_COLUMNS, VKITTI_CAMERA, occlusion_level, write_depth_png_cm
 from lc_active.errors import ConfigurationError, CorruptDataError
 from lc_active.geometry.camera import PinholeCamera
 from lc_active.geometry.frames import cam_to_ego, ego_to_cam, ego_to_kitti_boxes, wrap_angle
@@ -202,6 +202,7 @@ class SyntheticFrame:
         labels: one dict per labelled object with the VKITTI MOT columns (see :data:`MOT_COLUMNS`).
         self_pixels: (M,) int64 pixels each labelled object covers when nothing else is drawn.
         rgb: (H, W, 3) uint8 a shaded class-colour image.
+        world_to_camera: (4, 4) float64 the camera's pose (:func:`world_to_camera`), as Virtual KITTI's extrinsics.
     """
 
     depth: torch.Tensor
@@ -211,6 +212,7 @@ class SyntheticFrame:
     labels: list[dict]
     self_pixels: torch.Tensor
     rgb: np.ndarray
+    world_to_camera: torch.Tensor
 
 
 # ----------------------------------------------------------------------------------------------- layout
@@ -676,6 +678,28 @@ def _relief_and_rig(cfg: GeneratorConfig, street: _Street, seed: int, index: int
     return surface, rig
 
 
+def world_to_camera(rig: Rig, foot_height: float) -> torch.Tensor:
+    """(4, 4) float64 world->camera matrix of a rig, the world being the level frame with its origin moved to the
+    ego's foot on the road (x forward, y left, z up; so the level ground under the ego is ``world z = 0``)."""
+    m = torch.eye(4, dtype=torch.float64)
+    m[:3, :3] = rig.dir_to_camera(torch.eye(3, dtype=torch.float64)).T  # columns: the world axes in camera coordinates
+    centre = rig.centre - torch.tensor([0.0, 0.0, foot_height], dtype=torch.float64)
+    m[:3, 3] = -m[:3, :3] @ centre
+    return m
+
+
+def _foot_height(surface: RoadSurface) -> float:
+    zero = torch.zeros(1, dtype=torch.float64)
+    return float(surface.height(zero, zero)[0])
+
+
+def frame_pose(cfg: GeneratorConfig, seed: int, index: int) -> torch.Tensor:
+    """The (4, 4) world->camera matrix of frame ``index`` (:func:`world_to_camera`), without rendering it."""
+    _, street = _layout(np.random.default_rng([int(seed), int(index)]), cfg)
+    surface, rig = _relief_and_rig(cfg, street, seed, index)
+    return world_to_camera(rig, _foot_height(surface))
+
+
 def generate_frame(cfg: GeneratorConfig, seed: int, index: int) -> SyntheticFrame:
     """Generate frame ``index`` of the sequence with ``seed`` (deterministic in both).
 
@@ -726,6 +750,7 @@ def generate_frame(cfg: GeneratorConfig, seed: int, index: int) -> SyntheticFram
         labels=labels,
         self_pixels=self_pixels[keep] if keep else torch.zeros(0, dtype=torch.int64),
         rgb=_shade(depth, owner, objects, rng),
+        world_to_camera=world_to_camera(rig, _foot_height(surface)),
     )
 
 
@@ -773,18 +798,19 @@ def generate_dataset(
     """Generate ``frames`` frames into ``out`` in the Virtual KITTI 1.3.1 layout and return their statistics.
 
     Writes ``vkitti_1.3.1_{depthgt,rgb}/<world>/<variation>/<frame:05d>.png``,
-    ``vkitti_1.3.1_motgt/<world>_<variation>.txt`` and, last, ``manifest_<world>.json`` (generator parameters,
-    seed, camera, statistics, and ``files``: the SHA-256 of each depth PNG and of the label file, by path
-    relative to ``out``).
+    ``vkitti_1.3.1_{motgt,extrinsicsgt}/<world>_<variation>.txt`` and, last, ``manifest_<world>.json`` (generator
+    parameters, seed, camera, statistics, and ``files``: the SHA-256 of each depth PNG and of the label and
+    extrinsics files, by path relative to ``out``).
     """
     cfg = cfg or GeneratorConfig()
     out = Path(out)
     depth_dir = out / "vkitti_1.3.1_depthgt" / world / variation
     rgb_dir = out / "vkitti_1.3.1_rgb" / world / variation
     mot = out / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt"
+    extrinsics = _extrinsics_path(out, world, variation)
     rgb_dir.mkdir(parents=True, exist_ok=True)
     mot.parent.mkdir(parents=True, exist_ok=True)
-    all_labels = []
+    all_labels, poses = [], []
     rows = [" ".join(MOT_COLUMNS)]
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # per-frame tensors are small: extra intra-op threads only add contention
@@ -795,10 +821,12 @@ def generate_dataset(
             Image.fromarray(f.rgb).save(rgb_dir / f"{i:05d}.png")
             rows += [_format_row(lab) for lab in f.labels]
             all_labels.append(f.labels)
+            poses.append(f.world_to_camera)
     finally:
         torch.set_num_threads(threads)
     mot.write_text("\n".join(rows) + "\n")
-    read_by_the_reader = [depth_dir / f"{i:05d}.png" for i in range(frames)] + [mot]
+    _write_extrinsics(extrinsics, poses)
+    read_by_the_reader = [depth_dir / f"{i:05d}.png" for i in range(frames)] + [mot, extrinsics]
     checksums = {p.relative_to(out).as_posix(): sha256_file(p) for p in read_by_the_reader}
     stats = dataset_statistics(all_labels)
     cam = cfg.camera()
@@ -817,10 +845,22 @@ def generate_dataset(
     return stats
 
 
+def _extrinsics_path(root: Path, world: str, variation: str) -> Path:
+    return root / "vkitti_1.3.1_extrinsicsgt" / f"{world}_{variation}.txt"
+
+
+def _write_extrinsics(path: Path, poses: list[torch.Tensor]) -> None:
+    """Virtual KITTI 1.3.1's extrinsics file: a header, then per frame its index and the 4x4 matrix row by row."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    rows = [" ".join(EXTRINSICS_COLUMNS)] + [" ".join([str(i)] + [f"{v:.9g}" for v in m.flatten().tolist()]) for i, m in enumerate(poses)]
+    path.write_text("\n".join(rows) + "\n")
+
+
 def _split_paths(root: Path, world: str, variation: str) -> list[Path]:
     """Everything :func:`generate_dataset` writes for one split (its manifest last)."""
     return [root / "vkitti_1.3.1_depthgt" / world, root / "vkitti_1.3.1_rgb" / world,
-            root / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt", _manifest_path(root, world)]  # fmt: skip
+            root / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt", _extrinsics_path(root, world, variation),
+            _manifest_path(root, world)]  # fmt: skip
 
 
 def _remove_split(root: Path, world: str, variation: str) -> None:
@@ -919,6 +959,10 @@ def ensure_synthetic_dataset(
             have = json.loads(manifest.read_text())
             same = (have.get("generator"), have.get("frames"), have.get("seed")) == (wanted_gen, int(spec["frames"]), int(spec["seed"]))
             if same:
+                extrinsics = _extrinsics_path(root, world, variation)
+                if not extrinsics.is_file():  # a split made before the poses were written: add them (no re-rendering)
+                    print(f"Adding the camera poses of the synthetic {world!r} split ({extrinsics})")
+                    _write_extrinsics(extrinsics, [frame_pose(cfg, int(spec["seed"]), i) for i in range(int(spec["frames"]))])
                 continue
             raise ConfigurationError(
                 f"synthetic split {world!r} in {root.absolute()} was generated with other parameters "

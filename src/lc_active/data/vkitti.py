@@ -4,6 +4,8 @@ Virtual KITTI 1.3.1 layout under ``root``::
 
     vkitti_1.3.1_depthgt/<world>/<variation>/<frame:05d>.png   16-bit PNG, planar depth in cm, 65535 = sky
     vkitti_1.3.1_motgt/<world>_<variation>.txt                 space-separated, header line, one row per object
+    vkitti_1.3.1_extrinsicsgt/<world>_<variation>.txt          header line, per frame: frame and the 4x4 row-major
+                                                               world->camera matrix (read with ground_up_axis)
 
 Virtual KITTI 2 layout under ``root`` (the depth and text-GT archives extracted into one folder)::
 
@@ -43,6 +45,8 @@ __all__ = [
     "read_depth_png_cm",
     "write_depth_png_cm",
     "occlusion_level",
+    "EXTRINSICS_COLUMNS",
+    "ground_plane_from_extrinsics",
 ]
 
 #: The camera of the official code: hfov 81.1635°, 1242x375 -> fx = fy = 725, cx = 621, cy = 187.5
@@ -112,6 +116,46 @@ def write_depth_png_cm(path: Path, depth: torch.Tensor) -> None:
     Image.fromarray(cm.numpy().astype(np.uint16)).save(path)
 
 
+#: Header of the VKITTI 1.3.1 extrinsics file: the frame, then the world->camera matrix row by row.
+EXTRINSICS_COLUMNS = ("frame", "r1,1", "r1,2", "r1,3", "t1", "r2,1", "r2,2", "r2,3", "t2", "r3,1", "r3,2", "r3,3", "t3",
+                      "0", "0", "0", "1")  # fmt: skip
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def ground_plane_from_extrinsics(world_to_camera: torch.Tensor, up_axis: str = "z") -> torch.Tensor:
+    """The camera-frame plane (4,) ``(n, d)`` of the world's ground ``world[up] = 0`` (``n``: the world's up
+    axis in camera coordinates), from a (4, 4) world->camera matrix; ``up_axis`` ``"x" | "y" | "z"``, or
+    ``"-y"`` etc. when the world's up is that axis's negative. A camera point ``p`` is ``n . p + d`` above it."""
+    sign, axis = (-1.0, up_axis[1:]) if up_axis.startswith("-") else (1.0, up_axis)
+    if axis not in _AXES:
+        raise ValueError(f"ground_up_axis must be one of x, y, z, -x, -y, -z, got {up_axis!r}")
+    m = world_to_camera.double()
+    n = sign * m[:3, _AXES[axis]]  # the world's up direction in camera coordinates
+    return torch.cat((n, -(n @ m[:3, 3]).reshape(1))).float()
+
+
+def _read_ground_planes(path: Path, up_axis: str) -> dict[int, torch.Tensor]:
+    """Per frame the camera-frame ground plane (4,) of an extrinsics file (:func:`ground_plane_from_extrinsics`)."""
+    if not path.is_file():
+        raise DataNotFoundError(f"missing extrinsics file {path} (the per-frame camera poses, needed for the ground plane)")
+    lines = [line.split() for line in path.read_text().splitlines()]
+    if not lines or len(lines[0]) != len(EXTRINSICS_COLUMNS):
+        raise CorruptDataError(f"{path}: expected a header of {len(EXTRINSICS_COLUMNS)} columns ({' '.join(EXTRINSICS_COLUMNS)})")
+    planes = {}
+    for n, fields in enumerate(lines[1:], start=2):
+        if not fields:
+            continue
+        if len(fields) != len(EXTRINSICS_COLUMNS):
+            raise CorruptDataError(f"{path}:{n}: row has {len(fields)} columns, expected {len(EXTRINSICS_COLUMNS)}")
+        values = [_float(fields, i, f"{path}:{n}") for i in range(len(fields))]
+        m = torch.tensor(values[1:], dtype=torch.float64).reshape(4, 4)
+        rot = m[:3, :3]
+        if not torch.allclose(rot @ rot.T, torch.eye(3, dtype=torch.float64), atol=1e-4):
+            raise CorruptDataError(f"{path}:{n}: the rotation part of the world->camera matrix is not orthonormal")
+        planes[int(values[0])] = ground_plane_from_extrinsics(m, up_axis)
+    return planes
+
+
 def _load_png(path: Path) -> np.ndarray:
     """Decode a PNG fully, turning a missing or truncated file into an error that names it."""
     path = Path(path)
@@ -179,12 +223,13 @@ class _Labels:
         self.occluded = torch.as_tensor(occluded, dtype=torch.int64).reshape(m)
         self.alpha = torch.tensor(alpha, dtype=torch.float32).reshape(m)
 
-    def scene(self, depth: torch.Tensor, camera: PinholeCamera, frame_id: str, image_scale: float = 1.0) -> Scene:
-        """The :class:`Scene` of these objects with their depth map (``image_scale``: see :class:`Scene`)."""
+    def scene(self, depth: torch.Tensor, camera: PinholeCamera, frame_id: str, image_scale: float = 1.0,
+              ground: torch.Tensor | None = None) -> Scene:  # fmt: skip
+        """The :class:`Scene` of these objects with their depth map (``image_scale``, ``ground``: see :class:`Scene`)."""
         return Scene(
             depth=depth, camera=camera, boxes=self.boxes, names=list(self.names), bbox2d=self.bbox2d,
             truncated=self.truncated, occluded=self.occluded, alpha=self.alpha, frame_id=frame_id,
-            image_scale=image_scale,
+            image_scale=image_scale, ground=ground,
         )
 
 
@@ -210,6 +255,11 @@ class VKittiDataset(Dataset):
             ``VKITTI_CAMERA.scaled(scale)`` and every depth map must have that size. Scenes carry it as
             ``image_scale``, so the evaluation judges 2D box heights at the native 1242x375.
         max_frames: keep only the first ``max_frames`` frames of the (world, variation)-ordered index.
+        ground_up_axis: ``None`` (scenes carry no ground plane) or the up axis of the world frame of
+            ``vkitti_1.3.1_extrinsicsgt`` whose plane ``world[up] = 0`` is the ground under the vehicle: every
+            scene then carries it (:attr:`Scene.ground`). The synthetic data writes its extrinsics in its level
+            frame at the ego's foot (``"z"``); for real Virtual KITTI the world frame's axes and ground height
+            were not checked here (``docs/streets.md``).
 
     Yields :class:`Scene` with ``frame_id = "<world>/<variation>/<frame:05d>"``; DontCare rows are kept.
     """
@@ -221,13 +271,16 @@ class VKittiDataset(Dataset):
         variations: tuple[str, ...] | list[str] = VKITTI_VARIATIONS,
         scale: float = 1.0,
         max_frames: int | None = None,
+        ground_up_axis: str | None = None,
     ) -> None:
         self.root = Path(root)
         self.scale = float(scale)
+        self.ground_up_axis = ground_up_axis
         self.camera = VKITTI_CAMERA if scale == 1.0 else VKITTI_CAMERA.scaled(scale)
         depth_dir = self.root / "vkitti_1.3.1_depthgt"
         _check_root(self.root, depth_dir, _HOW_TO_GET_VKITTI, "Virtual KITTI")
         self.items: list[tuple[str, Path, _Labels]] = []
+        self.ground: dict[str, torch.Tensor] = {}  # frame id -> camera-frame ground plane (4,)
         for world in worlds:
             for variation in variations:
                 video = depth_dir / str(world) / variation
@@ -237,9 +290,17 @@ class VKittiDataset(Dataset):
                 if not pngs:
                     raise DataNotFoundError(f"depth folder {video.absolute()} holds no PNG files: {_HOW_TO_GET_VKITTI}")
                 labels = self._read_mot(self.root / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt")
+                planes = {}
+                if ground_up_axis is not None:
+                    planes = _read_ground_planes(self.root / "vkitti_1.3.1_extrinsicsgt" / f"{world}_{variation}.txt", ground_up_axis)
                 for png in pngs:
                     frame = int(png.stem)
-                    self.items.append((f"{world}/{variation}/{frame:05d}", png, labels.get(frame, _empty_labels())))
+                    fid = f"{world}/{variation}/{frame:05d}"
+                    if ground_up_axis is not None:
+                        if frame not in planes:
+                            raise CorruptDataError(f"{self.root / 'vkitti_1.3.1_extrinsicsgt' / f'{world}_{variation}.txt'}: no pose for frame {frame}")
+                        self.ground[fid] = planes[frame]
+                    self.items.append((fid, png, labels.get(frame, _empty_labels())))
         if max_frames is not None:
             self.items = self.items[:max_frames]
 
@@ -277,6 +338,8 @@ class VKittiDataset(Dataset):
         for m in manifests:
             checksums.update(manifest_checksums(m) or {})
         labels = [self.root / "vkitti_1.3.1_motgt" / f"{w}_{v}.txt" for w, v in videos]
+        if self.ground_up_axis is not None:
+            labels += [self.root / "vkitti_1.3.1_extrinsicsgt" / f"{w}_{v}.txt" for w, v in videos]
         files = [png for _, png, _ in self.items] + [p for p in labels if p.relative_to(self.root).as_posix() in checksums]
         if manifests:  # made by lc_active.data.synthetic
             fix = "Regenerate them with " + " && ".join(f"`python -m lc_active.data.synthetic --from-manifest {m.absolute()}`" for m in manifests)
@@ -291,7 +354,7 @@ class VKittiDataset(Dataset):
 
     def __getitem__(self, index: int) -> Scene:
         frame_id, png, lab = self.items[index]
-        return lab.scene(read_depth_png_cm(png, self.camera), self.camera, frame_id, self.scale)
+        return lab.scene(read_depth_png_cm(png, self.camera), self.camera, frame_id, self.scale, self.ground.get(frame_id))
 
 
 class VKitti2Dataset(Dataset):
