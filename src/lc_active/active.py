@@ -254,7 +254,6 @@ class ActivePerception:
         finally:
             detector.train(was_training)
 
-
     def _slab(self, scenes, depth: torch.Tensor) -> dict:
         """The slab model's arguments of :func:`unobserved_share` (ego-frame ground planes, the LiDAR's origin)."""
         if scenes is None or scenes.ground is None:

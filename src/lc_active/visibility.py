@@ -18,6 +18,9 @@ the objects the cell could hold that no sensor would have seen, in [0, 1].
   ``u`` of the rays that cross it; the return's own cell has ``u = 0``.
 * Every illuminated curtain point observes its own cell (``u = 0``): a curtain is a vertical sheet (+-3 m)
   that senses every height where it is, returns or not.
+* Optionally (``occlusion``) the cells behind a return on its ray get ``u = 0`` too: they are not observed, but
+  a curtain placed there would see the surface that returned instead (its camera is next to the LiDAR), so
+  nothing is left to gain there (without it, building interiors behind a wall count as unobserved).
 
 **Utility.** The paper's appendix values sensing a cell by the information it yields, the entropy of the
 belief about the cell. Where a cell was observed that belief is the detector's ``p`` (the entropy map);

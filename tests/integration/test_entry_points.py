@@ -89,7 +89,7 @@ def test_a_truncated_depth_png_stops_the_run_before_training_naming_the_file_and
     r = cli("lc_active.train", "+experiment=smoke", f"data.train_dataset.root={data}", "threads=1", cwd=tmp_path)
     assert r.returncode == 2
     assert last_line(r.stderr) == (
-        f"error: Virtual KITTI data at {data}: 1 of 5 files are missing, corrupt or changed: "
+        f"error: Virtual KITTI data at {data}: 1 of 6 files are missing, corrupt or changed: "
         "vkitti_1.3.1_depthgt/train/clone/00001.png (checksum differs from the manifest). "
         f"Regenerate them with `python -m lc_active.data.synthetic --from-manifest {data / 'manifest_train.json'}`"
     )

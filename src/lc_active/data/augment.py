@@ -112,7 +112,7 @@ class GlobalAugmentation:
         Returns:
             the transformed cloud and a copy of ``scenes`` whose boxes are transformed, with every per-box field
             (boxes, names, 2D boxes, truncation, occlusion, alpha) restricted to the boxes kept. The depth maps
-            are not changed: nothing after the loss reads them.
+            and ground planes are not changed: nothing after the loss reads them.
         """
         mirror, theta, scale = self.draw(len(scenes), generator)
         points = transform_points(points, mirror.to(points.device), theta.to(points.dtype).to(points.device),

@@ -137,7 +137,8 @@ def ground_plane_from_extrinsics(world_to_camera: torch.Tensor, up_axis: str = "
 def _read_ground_planes(path: Path, up_axis: str) -> dict[int, torch.Tensor]:
     """Per frame the camera-frame ground plane (4,) of an extrinsics file (:func:`ground_plane_from_extrinsics`)."""
     if not path.is_file():
-        raise DataNotFoundError(f"missing extrinsics file {path} (the per-frame camera poses, needed for the ground plane)")
+        raise DataNotFoundError(f"missing extrinsics file {path} (the per-frame camera poses, needed for the ground plane); "
+                                "for the synthetic data the next training or evaluation run writes it")  # fmt: skip
     lines = [line.split() for line in path.read_text().splitlines()]
     if not lines or len(lines[0]) != len(EXTRINSICS_COLUMNS):
         raise CorruptDataError(f"{path}: expected a header of {len(EXTRINSICS_COLUMNS)} columns ({' '.join(EXTRINSICS_COLUMNS)})")
