@@ -5,10 +5,10 @@
 
 For the first test frames of the synthetic data (``+experiment=synthetic_3curtains``, or ``--experiment``'s,
 e.g. another utility, plus any Hydra overrides, e.g. another data root), runs the loop with the checkpoint's
-detector for 3 curtains with each planner and prints: curtain returns per curtain, the fraction of returns inside a GT car box (grown by
+detector for ``--curtains`` (default 3) curtains with each planner and prints: curtain returns per curtain, the fraction of returns inside a GT car box (grown by
 0.3 m), the fraction of GT cars (within the detector range) with at least one single-beam point, with at
 least one curtain return, and of the cars without single-beam points the fraction that a curtain reaches.
-Then, per planner, 3D AP@0.5 (moderate, R11 and R40) after 0..3 curtains on two disjoint sets of cars: those
+Then, per planner, 3D AP@0.5 (moderate, R11 and R40) after 0..K curtains on two disjoint sets of cars: those
 the single beam saw (at least one of its points in the box grown by 0.3 m; every other car is ignored) and
 those in range it missed (no such point; every other car is ignored). An ignored car is KITTI's neutral class
 (``Van`` for ``Car``): a detection on it is neither a true nor a false positive. So a utility that reaches more
@@ -51,6 +51,7 @@ def main() -> None:
     parser.add_argument("--ckpt", required=True, help="a checkpoint file or a shipped model's name")
     parser.add_argument("--experiment", default="synthetic_3curtains", help="the experiment config the loop is built from")
     parser.add_argument("--frames", type=int, default=30)
+    parser.add_argument("--curtains", type=int, default=3, help="curtains per frame (K)")
     parser.add_argument("--planners", nargs="+", default=list(PLANNERS), help="planner configs to compare")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the experiment's configuration")
     args = parser.parse_args()
@@ -60,7 +61,7 @@ def main() -> None:
     dataset = datamodule.scenes.dataset("test")
     loop = datamodule.loop
     lo, hi = torch.tensor(cfg.model.point_cloud_range[:3]), torch.tensor(cfg.model.point_cloud_range[3:])
-    print(f"{args.frames} test frames, 3 curtains, detector {args.ckpt}, loop of +experiment={args.experiment} "
+    print(f"{args.frames} test frames, {args.curtains} curtains, detector {args.ckpt}, loop of +experiment={args.experiment} "
           f"(utility {loop.utility}, calibration {loop.calibration})")
     print(f"{'planner':<28}{'returns/curtain':>16}{'on GT cars':>12}{'cars w/ LiDAR pt':>18}{'cars w/ curtain pt':>20}"
           f"{'of those w/o LiDAR pt':>23}{'(reached/cars)':>16}")
@@ -73,7 +74,7 @@ def main() -> None:
         gen = torch.Generator().manual_seed(0)
         for start in range(0, args.frames, 4):
             scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, args.frames))])
-            steps = loop.run(detector, scenes.depth, scenes.camera, 3, planner=planner, generator=gen, scenes=scenes)
+            steps = loop.run(detector, scenes.depth, scenes.camera, args.curtains, planner=planner, generator=gen, scenes=scenes)
             first, last = steps[0].points, steps[-1].points  # the loop appends returns: last = first + curtains
             records = kitti_records(scenes, steps)
             for b in range(len(scenes)):
@@ -96,14 +97,14 @@ def main() -> None:
                     mask[car.numpy()] = keep.numpy()
                     gts[subset].append(only(gt, mask))
                 dts.append(per_step)
-        curtains = 3 * args.frames
+        curtains = args.curtains * args.frames
         print(f"{name:<28}{n_ret / curtains:>16.0f}{n_on / max(n_ret, 1):>12.1%}{cars_lidar / max(cars, 1):>18.1%}"
               f"{cars_curtain / max(cars, 1):>20.1%}{hidden_reached / max(hidden, 1):>23.1%}{f'{hidden_reached}/{hidden}':>16}")
-        aps[name] = {subset: (counted_gt(gts[subset])["moderate"], [evaluate(gts[subset], [d[k] for d in dts]) for k in range(4)])
+        aps[name] = {subset: (counted_gt(gts[subset])["moderate"], [evaluate(gts[subset], [d[k] for d in dts]) for k in range(args.curtains + 1)])
                      for subset in SUBSETS}
-    print(f"\n3D AP@0.5 moderate, R11 / R40, after 0..3 curtains, on the cars the single beam saw (seen) and on the cars in range "
+    print(f"\n3D AP@0.5 moderate, R11 / R40, after 0..{args.curtains} curtains, on the cars the single beam saw (seen) and on the cars in range "
           "it missed (missed); every other car ignored")
-    print(f"{'planner':<28}{'cars':>8}{'moderate':>10}" + "".join(f"{f'k={k}':>14}" for k in range(4)))
+    print(f"{'planner':<28}{'cars':>8}{'moderate':>10}" + "".join(f"{f'k={k}':>14}" for k in range(args.curtains + 1)))
     for name, by_subset in aps.items():
         for subset, (moderate, per_k) in by_subset.items():
             print(f"{name:<28}{subset:>8}{moderate:>10}" + "".join(f"{r[KEY + '/R11']:>8.1f} /{r[KEY + '/R40']:>5.1f}" for r in per_k))

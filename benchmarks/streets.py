@@ -208,6 +208,10 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # with them; does a car only curtains see become detectable? (curtain_diagnostics splits seen / missed)
             jobs += [("oracle_trained_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
                                                                   "eval_curtains=3"], None)]  # fmt: skip
+            # how returns enter the detector: curtain returns fused with the LiDAR's feature 1.0 instead of their intensity
+            # (the paper's channel tells the detector where a point came from), seed 0 against bnfrozen_vkitti
+            jobs += [("feature_one_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "return_feature=one",
+                                                                "eval_curtains=3"], None)]  # fmt: skip
     return jobs
 
 

@@ -1,0 +1,4 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- return_feature=one
+- eval_curtains=3
