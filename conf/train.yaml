@@ -29,6 +29,7 @@ uncertainty_reduce: mean # entropy over anchor rotations: mean (paper) | max
 utility: entropy         # what the planner maximises: entropy (paper) | visibility (+ prior entropy where unobserved)
 prior_occupancy: null    # p0 of the visibility utility (conf/experiment/synthetic_visibility.yaml)
 beam_visibility: column  # what a LiDAR beam observes for the visibility utility: column (every cell it crosses) | slab (objects taller than the beam there; lc_active.visibility)
+curtain_memory: false    # cells an earlier curtain of the frame passed through are worth nothing to the next (true) or keep their entropy (paper)
 occlusion: false         # slab model: cells behind a LiDAR return count as occluded (nothing to gain) instead of unobserved
 object_height_m: [1.38, 1.75]  # heights of the cars the slab model looks for, uniform (the generator's car_height; docs/streets.md)
 calibration: null        # planner's map from sigmoid(scale*logit + bias): null (paper: raw sigmoid) | {scale: S, bias: B} (Platt scaling, benchmarks/calibration.py; conf/experiment/synthetic_visibility_calibrated.yaml)

@@ -7,7 +7,7 @@ import torch
 
 from lc_active.geometry.bev import BevGrid
 from lc_active.uncertainty import binary_entropy_bits
-from lc_active.visibility import observed_cells, unobserved_share, visibility_utility
+from lc_active.visibility import observed_cells, sensed_by_curtains, unobserved_share, visibility_utility
 
 GRID = BevGrid(x0=-4.0, z0=0.0, dx=1.0, dz=1.0, nx=9, nz=12)  # cells centred at x = -4..4, z = 0..11
 
@@ -37,6 +37,7 @@ def test_curtain_points_observe_only_their_own_cells():
     profile[0, 3] = torch.tensor([2.2, 8.9])
     seen = observed_cells(pts, 1, GRID, [profile])
     assert {tuple(c) for c in seen[0].nonzero().tolist()} == {(2, 9), (6, 9)}
+    assert torch.equal(sensed_by_curtains(1, GRID, [profile]), seen)  # what curtain_memory zeroes for the next curtain
 
 
 def test_visibility_utility_keeps_entropy_and_floors_unobserved_cells_at_the_prior_entropy():

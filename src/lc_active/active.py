@@ -31,7 +31,7 @@ from lc_active.planning.factory import make_planner
 from lc_active.sensors.curtain import CurtainSimulator
 from lc_active.sensors.noise import CurtainNoise
 from lc_active.uncertainty import uncertainty_map
-from lc_active.visibility import unobserved_share, visibility_utility
+from lc_active.visibility import sensed_by_curtains, unobserved_share, visibility_utility
 
 __all__ = ["ActivePerception", "Step", "STAGES", "build_loop"]
 
@@ -86,6 +86,8 @@ class ActivePerception:
         object_height_m: (lo, hi) the heights of the objects the planner looks for, uniform (``"slab"`` only).
         occlusion: with ``"slab"``, cells behind a LiDAR return count as nothing left to gain (a curtain there
             would see the returning surface instead) rather than unobserved.
+        curtain_memory: the cells an earlier curtain of this frame passed through are worth nothing to the next
+            one (sensing them again repeats a measurement already made) instead of their entropy (the paper).
         return_feature: the feature channel of fused curtain returns: ``"intensity"`` (the paper) or
             ``"one"`` (1.0, as LiDAR points; an ablation of how returns enter the detector).
         calibration: ``None`` (the paper: the map is the entropy of ``sigmoid(logit)``) or ``{scale, bias}``
@@ -107,6 +109,7 @@ class ActivePerception:
         beam_visibility: str = "column",
         object_height_m: tuple[float, float] = (1.38, 1.75),
         occlusion: bool = False,
+        curtain_memory: bool = False,
     ) -> None:
         if return_feature not in ("intensity", "one"):
             raise ValueError(f"return_feature must be 'intensity' or 'one', got {return_feature!r}")
@@ -128,6 +131,7 @@ class ActivePerception:
         self.beam_visibility = beam_visibility
         self.object_height_m = tuple(float(h) for h in object_height_m)
         self.occlusion = bool(occlusion)
+        self.curtain_memory = bool(curtain_memory)
 
     @property
     def device_model(self):
@@ -232,6 +236,8 @@ class ActivePerception:
                         if self.utility == "visibility":
                             unseen = unobserved_share(lidar_points, batch, step.grid, executed, **slab)
                             step.utility = visibility_utility(step.uncertainty, unseen, self.prior_occupancy)
+                        if self.curtain_memory and executed:
+                            step.utility = step.utility.masked_fill(sensed_by_curtains(batch, step.grid, executed, depth.device), 0.0)
                     with self._timer(timings, "planning", sync):
                         plan = planner.plan(step.utility, step.grid, generator=generator, scenes=scenes,
                                             cloud=points[lidar_points.shape[0]:],  # the curtain returns so far
@@ -280,4 +286,4 @@ def build_loop(cfg: Any, planner_cfg: Any | None = None) -> ActivePerception:
                             cfg.get("utility") or "entropy", cfg.get("prior_occupancy"),
                             cfg.get("return_feature") or "intensity", cfg.get("calibration"),
                             cfg.get("beam_visibility") or "column", tuple(cfg.get("object_height_m") or (1.38, 1.75)),
-                            bool(cfg.get("occlusion")))
+                            bool(cfg.get("occlusion")), bool(cfg.get("curtain_memory")))

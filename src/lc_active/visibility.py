@@ -44,7 +44,7 @@ import torch
 from lc_active.geometry.bev import BevGrid
 from lc_active.uncertainty import binary_entropy_bits
 
-__all__ = ["observed_cells", "unobserved_share", "visibility_utility"]
+__all__ = ["observed_cells", "sensed_by_curtains", "unobserved_share", "visibility_utility"]
 
 
 def _cell_index(grid: BevGrid, x: torch.Tensor, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -115,11 +115,21 @@ def unobserved_share(
         i, j, inside = _cell_index(grid, -end[:, 1:2] * scale, end[:, 0:1] * scale)
         flat = (b.unsqueeze(1) * grid.nx + i) * grid.nz + j
         share[flat[inside]] = 0.0
+    share = share.view(batch_size, grid.nx, grid.nz)
+    if len(curtain_profiles):
+        share = share.masked_fill(sensed_by_curtains(batch_size, grid, curtain_profiles, dev), 0.0)
+    return share
+
+
+def sensed_by_curtains(batch_size: int, grid: BevGrid, curtain_profiles: list[torch.Tensor], device=None) -> torch.Tensor:
+    """(B, nx, nz) bool: the cells the curtains' control points lie in (each profile (B, T, 2) camera (x, z),
+    NaN on dark rays); a curtain senses where it is, returns or not."""
+    sensed = torch.zeros(batch_size * grid.nx * grid.nz, dtype=torch.bool, device=device)
     for profile in curtain_profiles:
         i, j, inside = _cell_index(grid, profile[..., 0], profile[..., 1])  # (B, T)
-        bb = torch.arange(profile.shape[0], device=dev).unsqueeze(1).expand_as(i)
-        share[((bb * grid.nx + i) * grid.nz + j)[inside]] = 0.0
-    return share.view(batch_size, grid.nx, grid.nz)
+        bb = torch.arange(profile.shape[0], device=profile.device).unsqueeze(1).expand_as(i)
+        sensed[((bb * grid.nx + i) * grid.nz + j)[inside].to(sensed.device)] = True
+    return sensed.view(batch_size, grid.nx, grid.nz)
 
 
 def observed_cells(lidar_points: torch.Tensor, batch_size: int, grid: BevGrid, curtain_profiles: list[torch.Tensor] = ()) -> torch.Tensor:

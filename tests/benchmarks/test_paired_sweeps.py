@@ -1,0 +1,31 @@
+"""benchmarks/paired_sweeps.py: seed-paired differences of two evaluations, against hand-worked t-intervals."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+KEY = "3d/moderate/iou0.5"
+
+
+def sweep(folder: Path, r11: list[float], r40: list[float]) -> None:
+    folder.mkdir(parents=True)
+    rows = [f"{k},{a},{b}" for k, (a, b) in enumerate(zip(r11, r40))]
+    (folder / "sweep_test.csv").write_text("\n".join([f"curtains,{KEY}/R11,{KEY}/R40", *rows]) + "\n")
+
+
+def test_paired_differences_and_gains_match_the_t_table(tmp_path):
+    # a - b after one curtain is 1, 2, 3 over the three seeds: mean 2, s = 1, t(0.975, 2) = 4.303 -> 2 +- 2.484
+    for seed, (a1, b1) in enumerate([(11.0, 10.0), (12.0, 10.0), (13.0, 10.0)]):
+        sweep(tmp_path / f"a{seed}", [5.0, a1, a1 + 1.0], [5.0, a1, a1])
+        sweep(tmp_path / f"b{seed}", [5.0, b1, b1], [5.0, b1, b1])
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "paired_sweeps.py"), "--a", str(tmp_path / "a{seed}"),
+                          "--b", str(tmp_path / "b{seed}"), "--seeds", "0", "1", "2", "--gain", "2", "--over", "1"],
+                         capture_output=True, text=True, check=True).stdout  # fmt: skip
+    lines = [" ".join(line.split()) for line in out.splitlines()]
+    assert "1 R11 12.0 [9.5, 14.5] 10.0 [10.0, 10.0] 2.0 [-0.5, 4.5]" in lines
+    assert "0 R11 5.0 [5.0, 5.0] 5.0 [5.0, 5.0] 0.0 [0.0, 0.0]" in lines
+    assert "R11 a: 2 curtains over 1: 1.0 [1.0, 1.0]" in lines and "R40 a: 2 curtains over 1: 0.0 [0.0, 0.0]" in lines
+    missing = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "paired_sweeps.py"), "--a", str(tmp_path / "a{seed}"),
+                              "--b", str(tmp_path / "b{seed}"), "--seeds", "0", "7"], capture_output=True, text=True)  # fmt: skip
+    assert missing.returncode != 0 and "no test sweep in" in missing.stderr and "a7" in missing.stderr
