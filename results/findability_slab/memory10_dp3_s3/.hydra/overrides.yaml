@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- curtain_memory=true
+- callbacks=default
+- ckpt_path=results/claims_v3/runs/dp3_s3/checkpoints/last.ckpt
+- eval_curtains=10

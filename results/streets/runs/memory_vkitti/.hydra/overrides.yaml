@@ -1,0 +1,3 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- curtain_memory=true
