@@ -212,8 +212,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # (the paper's channel tells the detector where a point came from), seed 0 against bnfrozen_vkitti
             jobs += [("feature_one_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "return_feature=one",
                                                                 "eval_curtains=3"], None)]  # fmt: skip
-            # curtain memory in training too: the cells an earlier curtain of the frame passed through are worth nothing
-            # to the next (evaluation only, on the five study models: 3 curtains over 1 becomes a real gain)
+            # curtain memory (the cells an earlier curtain of the frame passed through are worth nothing to the next) in
+            # training too, seed 0; at evaluation only it made 3 curtains add over 1 on the five study models
             jobs += [("memory_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "curtain_memory=true"], None)]
     return jobs
 
