@@ -215,6 +215,10 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # curtain memory (the cells an earlier curtain of the frame passed through are worth nothing to the next) in
             # training too, seed 0; at evaluation only it made 3 curtains add over 1 on the five study models
             jobs += [("memory_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "curtain_memory=true"], None)]
+            # half of the training curtains from ground truth (frozen statistics; the earlier mix_vkitti ran before them),
+            # to be tested with DP + curtain memory (benchmarks/curtain_diagnostics.py ... curtain_memory=true)
+            jobs += [("mixfrozen_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
+                                                              "planner.oracle_fraction=0.5", "eval_curtains=3"], None)]  # fmt: skip
     return jobs
 
 
