@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- max_curtains=1
+- eval_curtains=1
+- task_name=synthetic_dp1
+- seed=1
+- trainer.max_steps=1500

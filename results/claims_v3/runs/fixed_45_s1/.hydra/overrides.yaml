@@ -1,0 +1,3 @@
+- +experiment=synthetic_fixed_45
+- seed=1
+- trainer.max_steps=1500

@@ -1,0 +1,3 @@
+- +experiment=synthetic_random
+- seed=0
+- trainer.max_steps=1500

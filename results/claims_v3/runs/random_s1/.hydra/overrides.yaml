@@ -1,0 +1,3 @@
+- +experiment=synthetic_random
+- seed=1
+- trainer.max_steps=1500
