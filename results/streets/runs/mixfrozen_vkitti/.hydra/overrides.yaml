@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- planner=oracle
+- planner.oracle_fraction=0.5
+- eval_curtains=3
