@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- curtain_memory=true
+- callbacks=default
+- ckpt_path=results/streets/runs/mixfrozen_vkitti/checkpoints/last.ckpt
+- eval_curtains=3
