@@ -1,0 +1,3 @@
+- +experiment=synthetic_greedy_random
+- seed=1
+- trainer.max_steps=1500
