@@ -47,12 +47,17 @@ from lc_active.uncertainty import binary_entropy_bits
 __all__ = ["observed_cells", "sensed_by_curtains", "unobserved_share", "visibility_utility"]
 
 
-def _cell_index(grid: BevGrid, x: torch.Tensor, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+def _cell_index(grid: BevGrid, x: torch.Tensor, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
     """(i, j) long cell indices of camera-xz points (nearest cell centre) and whether they lie on the grid."""
     i = torch.round((x - grid.x0) / grid.dx).long()
     j = torch.round((z - grid.z0) / grid.dz).long()
     inside = (i >= 0) & (i < grid.nx) & (j >= 0) & (j < grid.nz) & torch.isfinite(x) & torch.isfinite(z)
     return i, j, inside
+
+
+def _flat(grid: BevGrid, b: torch.Tensor, i: torch.Tensor, j: torch.Tensor) -> torch.Tensor:
+    """Index of cell (i, j) of sample b in a flattened (B, nx, nz) map."""
+    return (b * grid.nx + i) * grid.nz + j
 
 
 def unobserved_share(
@@ -93,7 +98,7 @@ def unobserved_share(
     n = int(math.ceil(float(reach.max()) / step)) + 1 if reach.numel() else 1
     t = torch.linspace(0.0, 1.0, n, device=dev, dtype=dtype)  # (n,), includes the return itself
     i, j, inside = _cell_index(grid, -end[:, 1:2] * t, end[:, 0:1] * t)  # (P, n)
-    flat = (b.unsqueeze(1) * grid.nx + i) * grid.nz + j
+    flat = _flat(grid, b.unsqueeze(1), i, j)
     if ground is None:
         seen = torch.zeros_like(flat, dtype=dtype)
     else:
@@ -113,8 +118,7 @@ def unobserved_share(
         behind = torch.arange(1, int(math.ceil(far / step)) + 1, device=dev, dtype=dtype) * step  # metres past the return
         scale = 1.0 + behind / reach.clamp(min=1e-6).unsqueeze(1)  # (P, m) multiples of the return's position
         i, j, inside = _cell_index(grid, -end[:, 1:2] * scale, end[:, 0:1] * scale)
-        flat = (b.unsqueeze(1) * grid.nx + i) * grid.nz + j
-        share[flat[inside]] = 0.0
+        share[_flat(grid, b.unsqueeze(1), i, j)[inside]] = 0.0
     share = share.view(batch_size, grid.nx, grid.nz)
     if len(curtain_profiles):
         share = share.masked_fill(sensed_by_curtains(batch_size, grid, curtain_profiles, dev), 0.0)
@@ -128,7 +132,7 @@ def sensed_by_curtains(batch_size: int, grid: BevGrid, curtain_profiles: list[to
     for profile in curtain_profiles:
         i, j, inside = _cell_index(grid, profile[..., 0], profile[..., 1])  # (B, T)
         bb = torch.arange(profile.shape[0], device=profile.device).unsqueeze(1).expand_as(i)
-        sensed[((bb * grid.nx + i) * grid.nz + j)[inside].to(sensed.device)] = True
+        sensed[_flat(grid, bb, i, j)[inside].to(sensed.device)] = True
     return sensed.view(batch_size, grid.nx, grid.nz)
 
 

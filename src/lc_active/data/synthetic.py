@@ -47,7 +47,7 @@ from tqdm import tqdm
 
 from lc_active.data.check import sha256_file
 from lc_active.data.relief import Rig, RoadSurface, sample_cross_section, sample_profile, sample_rig, surface_frame
-from lc_active.data.vkitti import EXTRINSICS_COLUMNS, MOT_COLUMNS, VKITTI_CAMERA, occlusion_level, write_depth_png_cm
+from lc_active.data.vkitti import EXTRINSICS_COLUMNS, MOT_COLUMNS, VKITTI_CAMERA, extrinsics_path, occlusion_level, write_depth_png_cm
 from lc_active.errors import ConfigurationError, CorruptDataError
 from lc_active.geometry.camera import PinholeCamera
 from lc_active.geometry.frames import cam_to_ego, ego_to_cam, ego_to_kitti_boxes, wrap_angle
@@ -807,7 +807,7 @@ def generate_dataset(
     depth_dir = out / "vkitti_1.3.1_depthgt" / world / variation
     rgb_dir = out / "vkitti_1.3.1_rgb" / world / variation
     mot = out / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt"
-    extrinsics = _extrinsics_path(out, world, variation)
+    extrinsics = extrinsics_path(out, world, variation)
     rgb_dir.mkdir(parents=True, exist_ok=True)
     mot.parent.mkdir(parents=True, exist_ok=True)
     all_labels, poses = [], []
@@ -845,10 +845,6 @@ def generate_dataset(
     return stats
 
 
-def _extrinsics_path(root: Path, world: str, variation: str) -> Path:
-    return root / "vkitti_1.3.1_extrinsicsgt" / f"{world}_{variation}.txt"
-
-
 def _write_extrinsics(path: Path, poses: list[torch.Tensor]) -> None:
     """Virtual KITTI 1.3.1's extrinsics file: a header, then per frame its index and the 4x4 matrix row by row."""
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -859,7 +855,7 @@ def _write_extrinsics(path: Path, poses: list[torch.Tensor]) -> None:
 def _split_paths(root: Path, world: str, variation: str) -> list[Path]:
     """Everything :func:`generate_dataset` writes for one split (its manifest last)."""
     return [root / "vkitti_1.3.1_depthgt" / world, root / "vkitti_1.3.1_rgb" / world,
-            root / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt", _extrinsics_path(root, world, variation),
+            root / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt", extrinsics_path(root, world, variation),
             _manifest_path(root, world)]  # fmt: skip
 
 
@@ -959,7 +955,7 @@ def ensure_synthetic_dataset(
             have = json.loads(manifest.read_text())
             same = (have.get("generator"), have.get("frames"), have.get("seed")) == (wanted_gen, int(spec["frames"]), int(spec["seed"]))
             if same:
-                extrinsics = _extrinsics_path(root, world, variation)
+                extrinsics = extrinsics_path(root, world, variation)
                 if not extrinsics.is_file():  # a split made before the poses were written: add them (no re-rendering)
                     print(f"Adding the camera poses of the synthetic {world!r} split ({extrinsics})")
                     _write_extrinsics(extrinsics, [frame_pose(cfg, int(spec["seed"]), i) for i in range(int(spec["frames"]))])

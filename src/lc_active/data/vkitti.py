@@ -46,6 +46,7 @@ __all__ = [
     "write_depth_png_cm",
     "occlusion_level",
     "EXTRINSICS_COLUMNS",
+    "extrinsics_path",
     "ground_plane_from_extrinsics",
 ]
 
@@ -120,6 +121,11 @@ def write_depth_png_cm(path: Path, depth: torch.Tensor) -> None:
 EXTRINSICS_COLUMNS = ("frame", "r1,1", "r1,2", "r1,3", "t1", "r2,1", "r2,2", "r2,3", "t2", "r3,1", "r3,2", "r3,3", "t3",
                       "0", "0", "0", "1")  # fmt: skip
 _AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def extrinsics_path(root: Path, world: str, variation: str) -> Path:
+    """``<root>/vkitti_1.3.1_extrinsicsgt/<world>_<variation>.txt``."""
+    return Path(root) / "vkitti_1.3.1_extrinsicsgt" / f"{world}_{variation}.txt"
 
 
 def ground_plane_from_extrinsics(world_to_camera: torch.Tensor, up_axis: str = "z") -> torch.Tensor:
@@ -291,15 +297,14 @@ class VKittiDataset(Dataset):
                 if not pngs:
                     raise DataNotFoundError(f"depth folder {video.absolute()} holds no PNG files: {_HOW_TO_GET_VKITTI}")
                 labels = self._read_mot(self.root / "vkitti_1.3.1_motgt" / f"{world}_{variation}.txt")
-                planes = {}
-                if ground_up_axis is not None:
-                    planes = _read_ground_planes(self.root / "vkitti_1.3.1_extrinsicsgt" / f"{world}_{variation}.txt", ground_up_axis)
+                poses = extrinsics_path(self.root, world, variation)
+                planes = None if ground_up_axis is None else _read_ground_planes(poses, ground_up_axis)
                 for png in pngs:
                     frame = int(png.stem)
                     fid = f"{world}/{variation}/{frame:05d}"
-                    if ground_up_axis is not None:
+                    if planes is not None:
                         if frame not in planes:
-                            raise CorruptDataError(f"{self.root / 'vkitti_1.3.1_extrinsicsgt' / f'{world}_{variation}.txt'}: no pose for frame {frame}")
+                            raise CorruptDataError(f"{poses}: no pose for frame {frame}")
                         self.ground[fid] = planes[frame]
                     self.items.append((fid, png, labels.get(frame, _empty_labels())))
         if max_frames is not None:
@@ -340,7 +345,7 @@ class VKittiDataset(Dataset):
             checksums.update(manifest_checksums(m) or {})
         labels = [self.root / "vkitti_1.3.1_motgt" / f"{w}_{v}.txt" for w, v in videos]
         if self.ground_up_axis is not None:
-            labels += [self.root / "vkitti_1.3.1_extrinsicsgt" / f"{w}_{v}.txt" for w, v in videos]
+            labels += [extrinsics_path(self.root, w, v) for w, v in videos]
         files = [png for _, png, _ in self.items] + [p for p in labels if p.relative_to(self.root).as_posix() in checksums]
         if manifests:  # made by lc_active.data.synthetic
             fix = "Regenerate them with " + " && ".join(f"`python -m lc_active.data.synthetic --from-manifest {m.absolute()}`" for m in manifests)
