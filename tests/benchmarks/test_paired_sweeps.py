@@ -29,3 +29,18 @@ def test_paired_differences_and_gains_match_the_t_table(tmp_path):
     missing = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "paired_sweeps.py"), "--a", str(tmp_path / "a{seed}"),
                               "--b", str(tmp_path / "b{seed}"), "--seeds", "0", "7"], capture_output=True, text=True)  # fmt: skip
     assert missing.returncode != 0 and "no test sweep in" in missing.stderr and "a7" in missing.stderr
+
+
+def test_welch_compares_two_families_of_models(tmp_path):
+    # after one curtain a = 11, 12, 13 and b = 9, 10, 11: paired, every difference is 2 -> [2.0, 2.0]; Welch:
+    # se = sqrt(1/3 + 1/3) = 0.8165, df = (2/3)^2 / (2 * (1/3)^2 / 2) = 4, t(0.975, 4) = 2.776 -> 2 +- 2.267
+    for seed, (a1, b1) in enumerate([(11.0, 9.0), (12.0, 10.0), (13.0, 11.0)]):
+        sweep(tmp_path / f"a{seed}", [5.0, a1], [5.0, a1])
+        sweep(tmp_path / f"b{seed}", [5.0, b1], [5.0, b1])
+    run = [sys.executable, str(ROOT / "benchmarks" / "paired_sweeps.py"), "--a", str(tmp_path / "a{seed}"),
+           "--b", str(tmp_path / "b{seed}"), "--seeds", "0", "1", "2", "--gain", "1", "--over", "0"]  # fmt: skip
+    paired = [" ".join(line.split()) for line in subprocess.run(run, capture_output=True, text=True, check=True).stdout.splitlines()]
+    welch = [" ".join(line.split()) for line in subprocess.run([*run, "--welch"], capture_output=True, text=True,
+                                                               check=True).stdout.splitlines()]  # fmt: skip
+    assert "1 R11 12.0 [9.5, 14.5] 10.0 [7.5, 12.5] 2.0 [2.0, 2.0]" in paired
+    assert "1 R11 12.0 [9.5, 14.5] 10.0 [7.5, 12.5] 2.0 [-0.3, 4.3]" in welch
