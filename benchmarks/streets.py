@@ -217,15 +217,17 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             jobs += [("memory_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "curtain_memory=true"], None)]
             # half of the training curtains from ground truth (frozen statistics; the earlier mix_vkitti ran before them),
             # to be tested with DP + curtain memory (benchmarks/curtain_diagnostics.py ... curtain_memory=true)
-            # five seeds of it, each also tested with DP + curtain memory (paired with the claims study's dp3_s<seed>
-            # and results/findability_slab/memory_dp3_s<seed>: benchmarks/paired_sweeps.py)
+            # five seeds of it (its own test sweep uses the training's mixed planner, so it is no DP result), each
+            # tested with DP, and with DP + curtain memory (against the claims study's dp3_s<seed> and
+            # results/findability_slab/memory_dp3_s<seed>: benchmarks/paired_sweeps.py --welch)
             for seed in range(5):
                 mixed = "mixfrozen_vkitti" + (f"_s{seed}" if seed else "")
+                test = ["+experiment=synthetic_3curtains", r, "eval_curtains=3", "callbacks=default",
+                        f"ckpt_path={RUNS / mixed / 'checkpoints' / 'last.ckpt'}"]
                 jobs += [(mixed, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
                                                      "planner.oracle_fraction=0.5", f"seed={seed}", "eval_curtains=3"], None),
-                         (f"memory_{mixed}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", r, "curtain_memory=true",
-                          "eval_curtains=3", "callbacks=default", f"ckpt_path={RUNS / mixed / 'checkpoints' / 'last.ckpt'}"],
-                          mixed)]  # fmt: skip
+                         (f"memory_{mixed}", "lc_active.evaluate", [*test, "curtain_memory=true"], mixed),
+                         (f"dp_{mixed}", "lc_active.evaluate", test, mixed)]
     return jobs
 
 
