@@ -12,7 +12,9 @@ Then, per planner, 3D AP@0.5 (moderate, R11 and R40) after 0..K curtains on two 
 the single beam saw (at least one of its points in the box grown by 0.3 m; every other car is ignored) and
 those in range it missed (no such point; every other car is ignored). An ignored car is KITTI's neutral class
 (``Van`` for ``Car``): a detection on it is neither a true nor a false positive. So a utility that reaches more
-missed cars is judged on them, and on whether it loses on the cars the first look already had.
+missed cars is judged on them, and on whether it loses on the cars the first look already had. The same AP is also
+given on the cars nearer than ``--near-m`` (default 30 m, horizontal distance from the LiDAR) and on those at or
+beyond it (``near`` / ``far``), to tell a world's distances from the detector's generalisation.
 Used by the reproduction report's investigations and its visibility section.
 """
 
@@ -35,7 +37,7 @@ from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
 
 PLANNERS = ("oracle", "dp", "fixed_15", "random", "frontoparallel_uncertainty", "greedy_minvel")
-SUBSETS = ("seen", "missed")  # the cars with a single-beam point / the cars in range without one
+SUBSETS = ("seen", "missed", "near", "far")  # with a single-beam point / in range without one; by distance
 KEY = "3d/moderate/iou0.5"
 
 
@@ -53,6 +55,7 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=30)
     parser.add_argument("--curtains", type=int, default=3, help="curtains per frame (K)")
     parser.add_argument("--planners", nargs="+", default=list(PLANNERS), help="planner configs to compare")
+    parser.add_argument("--near-m", type=float, default=30.0, help="the distance that splits near from far cars (m)")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the experiment's configuration")
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -92,7 +95,8 @@ def main() -> None:
                 hidden += int((~seen).sum())
                 hidden_reached += int((reached & ~seen).sum())
                 gt, per_step = records[b][1]
-                for subset, keep in zip(SUBSETS, (seen, ~seen)):
+                near = boxes[:, :2].norm(dim=1) < args.near_m
+                for subset, keep in zip(SUBSETS, (seen, ~seen, near, ~near)):
                     mask = np.zeros(len(car), dtype=bool)
                     mask[car.numpy()] = keep.numpy()
                     gts[subset].append(only(gt, mask))
@@ -102,8 +106,8 @@ def main() -> None:
               f"{cars_curtain / max(cars, 1):>20.1%}{hidden_reached / max(hidden, 1):>23.1%}{f'{hidden_reached}/{hidden}':>16}")
         aps[name] = {subset: (counted_gt(gts[subset])["moderate"], [evaluate(gts[subset], [d[k] for d in dts]) for k in range(args.curtains + 1)])
                      for subset in SUBSETS}
-    print(f"\n3D AP@0.5 moderate, R11 / R40, after 0..{args.curtains} curtains, on the cars the single beam saw (seen) and on the cars in range "
-          "it missed (missed); every other car ignored")
+    print(f"\n3D AP@0.5 moderate, R11 / R40, after 0..{args.curtains} curtains, on the cars the single beam saw (seen), on the cars in range "
+          f"it missed (missed), nearer than {args.near_m:g} m (near) and at or beyond it (far); every other car ignored")
     print(f"{'planner':<28}{'cars':>8}{'moderate':>10}" + "".join(f"{f'k={k}':>14}" for k in range(args.curtains + 1)))
     for name, by_subset in aps.items():
         for subset, (moderate, per_k) in by_subset.items():

@@ -227,7 +227,15 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                 jobs += [(mixed, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
                                                      "planner.oracle_fraction=0.5", f"seed={seed}", "eval_curtains=3"], None),
                          (f"memory_{mixed}", "lc_active.evaluate", [*test, "curtain_memory=true"], mixed),
-                         (f"dp_{mixed}", "lc_active.evaluate", test, mixed)]
+                         (f"dp_{mixed}", "lc_active.evaluate", test, mixed),
+                         (f"unseen_memory_{mixed}", "lc_active.evaluate",
+                          ["+experiment=synthetic_unseen_world", *test[1:], "curtain_memory=true"], mixed)]
+            # issue 21 with intervals: the claims study's five main models (the main job at seeds 0..4) on the world
+            # outside every training range (their held-out test sweeps: results/claims_v3/runs/dp3_s<seed>)
+            for seed in range(5):
+                jobs += [(f"unseen_dp3_s{seed}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, "eval_curtains=3",
+                          "callbacks=default", f"ckpt_path={ROOT / 'results/claims_v3/runs' / f'dp3_s{seed}' / 'checkpoints/last.ckpt'}"],
+                          None)]  # fmt: skip
     return jobs
 
 
