@@ -230,6 +230,13 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          (f"dp_{mixed}", "lc_active.evaluate", test, mixed),
                          (f"unseen_memory_{mixed}", "lc_active.evaluate",
                           ["+experiment=synthetic_unseen_world", *test[1:], "curtain_memory=true"], mixed)]
+            # issue 21: SECOND's augmentation again, now with frozen statistics (the aug runs above normalised with
+            # population statistics at the end of fit, the earlier default), seed 0 against bnfrozen_vkitti
+            jobs += [("augfrozen_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "augmentation=second",
+                                                              "eval_curtains=3"], None),
+                     ("unseen_augfrozen_vkitti", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, "eval_curtains=3",
+                      "callbacks=default", f"ckpt_path={RUNS / 'augfrozen_vkitti' / 'checkpoints' / 'last.ckpt'}"],
+                      "augfrozen_vkitti")]  # fmt: skip
             # issue 21 with intervals: the claims study's five main models (the main job at seeds 0..4) on the world
             # outside every training range (their held-out test sweeps: results/claims_v3/runs/dp3_s<seed>)
             for seed in range(5):
