@@ -7,7 +7,7 @@ import torch
 
 from lc_active.geometry.bev import BevGrid
 from lc_active.uncertainty import binary_entropy_bits
-from lc_active.visibility import observed_cells, sensed_by_curtains, unobserved_share, visibility_utility
+from lc_active.visibility import load_prior_map, observed_cells, sensed_by_curtains, unobserved_share, visibility_utility
 
 GRID = BevGrid(x0=-4.0, z0=0.0, dx=1.0, dz=1.0, nx=9, nz=12)  # cells centred at x = -4..4, z = 0..11
 
@@ -106,3 +106,24 @@ def test_unknown_return_feature_is_rejected():
 
     with pytest.raises(ValueError, match="return_feature"):
         ActivePerception(None, None, None, return_feature="colour")
+
+
+def test_a_prior_map_floors_each_cell_at_its_own_prior_entropy(tmp_path):
+    entropy = torch.tensor([[[0.5, 0.0, 0.0]]])  # (B=1, nx=1, nz=3) bits
+    unobserved = torch.tensor([[[1.0, 1.0, 0.5]]])
+    prior = torch.tensor([[0.5, 0.1, 0.1]])  # (nx, nz)
+    # H(0.5) = 1 > 0.5; H(0.1) = 0.469; the half-unobserved cell: H(0.05) = 0.286 (hand-worked from -p lg p - q lg q)
+    expected = torch.tensor([[[1.0, 0.4690, 0.2864]]])
+    torch.testing.assert_close(visibility_utility(entropy, unobserved, prior), expected, atol=1e-4, rtol=0)
+    with pytest.raises(ValueError, match="measure it again"):
+        visibility_utility(entropy, unobserved, torch.zeros(2, 3))
+    torch.save({"prior": prior}, tmp_path / "map.pt")
+    assert torch.equal(load_prior_map(tmp_path / "map.pt"), prior)
+    with pytest.raises(FileNotFoundError, match="prior_occupancy.py --map"):
+        load_prior_map(tmp_path / "missing.pt")
+    torch.save({"prior": torch.tensor([[0.5, 1.5]])}, tmp_path / "bad.pt")
+    with pytest.raises(ValueError, match=r"shares in \[0, 1\)"):
+        load_prior_map(tmp_path / "bad.pt")
+    (tmp_path / "junk.pt").write_bytes(b"not a torch file")
+    with pytest.raises(ValueError, match="is not a prior map"):
+        load_prior_map(tmp_path / "junk.pt")

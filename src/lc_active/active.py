@@ -31,7 +31,7 @@ from lc_active.planning.factory import make_planner
 from lc_active.sensors.curtain import CurtainSimulator
 from lc_active.sensors.noise import CurtainNoise
 from lc_active.uncertainty import uncertainty_map
-from lc_active.visibility import sensed_by_curtains, unobserved_share, visibility_utility
+from lc_active.visibility import load_prior_map, sensed_by_curtains, unobserved_share, visibility_utility
 
 __all__ = ["ActivePerception", "Step", "STAGES", "build_loop"]
 
@@ -79,7 +79,8 @@ class ActivePerception:
         uncertainty_reduce: how entropy is aggregated over anchor rotations, ``"mean"`` (paper) or ``"max"``.
         utility: what the planner maximises: ``"entropy"`` (the paper) or ``"visibility"`` (entropy, and the
             prior's entropy in cells no sensor has observed; see ``lc_active.visibility``).
-        prior_occupancy: p0 of the visibility utility (required with ``utility="visibility"``).
+        prior_occupancy: p0 of the visibility utility (required with ``utility="visibility"``): a number, or the
+            path of a prior map ``p0(cell)`` (``lc_active.visibility.load_prior_map``).
         beam_visibility: what a LiDAR beam observes for the visibility utility: ``"column"`` (every cell it
             crosses, whole) or ``"slab"`` (only objects taller than the beam's height above the ground there;
             needs the scenes' ground planes, :attr:`lc_active.data.scene.Scene.ground`).
@@ -103,7 +104,7 @@ class ActivePerception:
         noise: CurtainNoise | None = None,
         uncertainty_reduce: str = "mean",
         utility: str = "entropy",
-        prior_occupancy: float | None = None,
+        prior_occupancy: float | str | None = None,
         return_feature: str = "intensity",
         calibration=None,
         beam_visibility: str = "column",
@@ -125,7 +126,7 @@ class ActivePerception:
         self.noise = noise
         self.uncertainty_reduce = uncertainty_reduce
         self.utility = utility
-        self.prior_occupancy = prior_occupancy
+        self.prior_occupancy = load_prior_map(prior_occupancy) if isinstance(prior_occupancy, str) else prior_occupancy
         self.return_feature = return_feature
         self.calibration = as_calibration(calibration)
         self.beam_visibility = beam_visibility

@@ -32,19 +32,22 @@ that a cell of the map holds an object, times the share of such objects no senso
 keeps the paper's entropy term everywhere and raises unobserved cells to the prior's entropy (``u = 1``:
 ``H(p0)``). ``p0`` is the rate of positive anchors per anchor-grid cell in the camera's field of view on the
 training data (see ``conf/experiment/synthetic_visibility.yaml`` for the measured value), i.e. it is derived,
-not tuned.
+not tuned. It may also be a map, ``p0(cell)``: the share of training frames in which the cell holds a positive
+anchor (``benchmarks/prior_occupancy.py --map``; :func:`load_prior_map`), so that what the first look left
+unobserved counts most where cars stand in the training streets (lanes and parking rows, not the facades).
 """
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import torch
 
 from lc_active.geometry.bev import BevGrid
 from lc_active.uncertainty import binary_entropy_bits
 
-__all__ = ["observed_cells", "sensed_by_curtains", "unobserved_share", "visibility_utility"]
+__all__ = ["load_prior_map", "observed_cells", "sensed_by_curtains", "unobserved_share", "visibility_utility"]
 
 
 def _cell_index(grid: BevGrid, x: torch.Tensor, z: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
@@ -142,12 +145,38 @@ def observed_cells(lidar_points: torch.Tensor, batch_size: int, grid: BevGrid, c
     return unobserved_share(lidar_points, batch_size, grid, curtain_profiles) == 0
 
 
-def visibility_utility(entropy: torch.Tensor, unobserved: torch.Tensor, prior_occupancy: float) -> torch.Tensor:
+def visibility_utility(entropy: torch.Tensor, unobserved: torch.Tensor, prior_occupancy: float | torch.Tensor) -> torch.Tensor:
     """``max(entropy, H(p0 * unobserved))`` (B, nx, nz), bits.
 
     ``entropy`` (B, nx, nz) bits; ``unobserved`` (B, nx, nz): the unobserved share in [0, 1]
-    (:func:`unobserved_share`), or bool (True = unobserved, as ``~observed_cells``)."""
-    if not 0 < prior_occupancy < 1:
+    (:func:`unobserved_share`), or bool (True = unobserved, as ``~observed_cells``); ``prior_occupancy``: p0, a
+    number in (0, 1) or a map (nx, nz) of values in [0, 1) on the same grid (:func:`load_prior_map`)."""
+    if isinstance(prior_occupancy, torch.Tensor):
+        if prior_occupancy.shape != entropy.shape[1:]:
+            raise ValueError(f"the prior map is {tuple(prior_occupancy.shape)} cells but the planner's map is "
+                             f"{tuple(entropy.shape[1:])}: measure it again on this detector's anchor grid "
+                             "(benchmarks/prior_occupancy.py --map)")
+        prior = prior_occupancy.to(device=entropy.device, dtype=entropy.dtype)
+    elif not 0 < prior_occupancy < 1:
         raise ValueError(f"prior_occupancy must be in (0, 1), got {prior_occupancy}")
-    floor = binary_entropy_bits(prior_occupancy * unobserved.to(entropy.dtype))
+    else:
+        prior = prior_occupancy
+    floor = binary_entropy_bits(prior * unobserved.to(entropy.dtype))
     return torch.maximum(entropy, floor)
+
+
+def load_prior_map(path: str | Path) -> torch.Tensor:
+    """The prior map ``p0(cell)`` (nx, nz) float32 that ``benchmarks/prior_occupancy.py --map PATH`` wrote (a
+    ``torch.save`` of ``{"prior": (nx, nz), ...}``), checked to hold shares in [0, 1)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"prior map {path} not found: write it with `python benchmarks/prior_occupancy.py --map {path}`, "
+                                "or give prior_occupancy as a number")
+    try:
+        prior = torch.load(path, map_location="cpu", weights_only=True)["prior"]
+    except Exception as e:  # a truncated or foreign file
+        raise ValueError(f"{path} is not a prior map of benchmarks/prior_occupancy.py --map ({e})") from e
+    if prior.dim() != 2 or not bool(((prior >= 0) & (prior < 1)).all()):
+        raise ValueError(f"{path}: a prior map is (nx, nz) shares in [0, 1), got shape {tuple(prior.shape)}, "
+                         f"range [{float(prior.min()):.3g}, {float(prior.max()):.3g}]")
+    return prior.float()
