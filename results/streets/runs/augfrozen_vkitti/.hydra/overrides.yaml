@@ -1,0 +1,4 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- augmentation=second
+- eval_curtains=3
