@@ -1,0 +1,3 @@
+- +experiment=synthetic_frontoparallel_uncertainty
+- seed=0
+- trainer.max_steps=1500

@@ -1,0 +1,3 @@
+- +experiment=synthetic_frontoparallel_uncertainty
+- seed=1
+- trainer.max_steps=1500

@@ -1,0 +1,3 @@
+- +experiment=synthetic_greedy_minvel
+- seed=0
+- trainer.max_steps=1500

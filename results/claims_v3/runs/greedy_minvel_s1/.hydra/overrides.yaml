@@ -1,0 +1,3 @@
+- +experiment=synthetic_greedy_minvel
+- seed=1
+- trainer.max_steps=1500
