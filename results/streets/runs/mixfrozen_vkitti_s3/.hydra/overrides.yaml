@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- planner=oracle
+- planner.oracle_fraction=0.5
+- seed=3
+- eval_curtains=3
