@@ -1,0 +1,4 @@
+- +experiment=synthetic_offline
+- eval_curtains=3
+- seed=1
+- trainer.max_steps=1500
