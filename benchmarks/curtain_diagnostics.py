@@ -48,6 +48,21 @@ def only(gt: dict[str, np.ndarray], keep: np.ndarray) -> dict[str, np.ndarray]:
     return {**gt, "name": names}
 
 
+def read_report(text: str) -> tuple[dict[str, float], dict[tuple[str, str], tuple[int, list[tuple[float, float]]]]]:
+    """What :func:`main` printed, read back: ``(reached, ap)``, with ``reached[planner]`` the percentage of the
+    cars in range without a single-beam point that a curtain reaches, and ``ap[(planner, subset)]`` the number
+    of moderate cars and the ``(R11, R40)`` after 0..K curtains."""
+    reached, ap = {}, {}
+    for line in text.splitlines():
+        words = line.split()
+        if len(words) == 7 and words[-1].count("/") == 1 and words[2].endswith("%"):
+            reached[words[0]] = float(words[5].rstrip("%"))
+        elif len(words) > 3 and words[1] in SUBSETS and words[2].isdigit():
+            values = " ".join(words[3:]).replace(" / ", "/").split()
+            ap[(words[0], words[1])] = (int(words[2]), [tuple(float(v) for v in pair.split("/")) for pair in values])
+    return reached, ap
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--ckpt", required=True, help="a checkpoint file or a shipped model's name")

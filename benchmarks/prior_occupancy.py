@@ -2,9 +2,10 @@
 
     python benchmarks/prior_occupancy.py [--frames 200] [--map results/prior_map.pt] [overrides ...]
 
-For ``--frames`` training frames spread evenly over the configured data's training split (every world) (default: the synthetic main job), assigns
-the detector's anchor targets exactly as training does and divides the number of positive anchors by the
-number of anchors whose centre lies inside the camera's horizontal field of view, up to the map's depth.
+For ``--frames`` training frames spread evenly over the training split of the configured data (every world;
+default: the synthetic main job), assigns the detector's anchor targets exactly as training does and divides
+the number of positive anchors by the number of anchors whose centre lies inside the camera's horizontal field
+of view, up to the map's depth.
 ``--map PATH`` also writes the prior map ``p0(cell)`` on the planner's grid (camera xz; (nx, nz)): the share of
 the frames in which the cell holds a positive anchor of any rotation (``prior_occupancy=PATH`` reads it).
 """
@@ -53,10 +54,9 @@ def main() -> None:
     print(f"{n} training frames, {int(in_fov.sum())} anchors in the camera FOV per frame, {positives / n:.1f} positive per frame")
     print(f"p0 = {p0:.5f}, H(p0) = {float(binary_entropy_bits(torch.tensor(p0))):.4f} bits")
     if args.map:
-        prior, grid = anchor_map_to_camera_grid((occupied / n)[None], model.anchors)
+        prior, _ = anchor_map_to_camera_grid((occupied / n)[None], model.anchors)
         args.map.parent.mkdir(parents=True, exist_ok=True)
-        torch.save({"prior": prior[0].clamp(max=1 - 1e-6), "frames": n, "overrides": list(args.overrides),
-                    "grid": [grid.x0, grid.z0, grid.dx, grid.dz]}, args.map)
+        torch.save({"prior": prior[0].clamp(max=1 - 1e-6), "frames": n, "overrides": list(args.overrides)}, args.map)
         print(f"prior map {tuple(prior.shape[1:])} written to {args.map}: max {float(prior.max()):.3f}, "
               f"{int((prior > 0).sum())} cells ever occupied")
 

@@ -147,14 +147,23 @@ def coverage(preset: str, world: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _last(run: Path | str) -> Path:
+    """The last checkpoint of a training run (a folder, or a run name under ``RUNS``)."""
+    return RUNS / run / "checkpoints" / "last.ckpt"
+
+
+def _tested(ckpt: Path | str) -> list[str]:
+    """The overrides that test a checkpoint (a path or a shipped model's name): the sweep after 0..3 curtains."""
+    return ["eval_curtains=3", "callbacks=default", f"ckpt_path={ckpt}"]
+
+
 def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | None]]:
     """``(name, module, overrides, after)`` of the study's runs in the order they run; ``after`` is the training
     whose checkpoint an evaluation reads."""
     jobs = []
     for preset in presets:
         r, dp = f"relief={preset}", f"dp_{preset}"
-        ckpt = f"ckpt_path={RUNS / dp / 'checkpoints' / 'last.ckpt'}"
-        evaluate = ["eval_curtains=3", "callbacks=default", ckpt]
+        evaluate = _tested(_last(dp))
         jobs += [
             (dp, "lc_active.train", ["+experiment=synthetic_3curtains", r], None),
             (f"sb_{preset}", "lc_active.train", ["+experiment=synthetic_sb_only", r, "eval_curtains=3"], None),
@@ -173,15 +182,14 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             mix = f"mix_{preset}"
             jobs += [(mix, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle", "planner.oracle_fraction=0.5",
                                                "eval_curtains=3"], None),
-                     (f"{mix}_dp", "lc_active.evaluate", ["+experiment=synthetic_3curtains", r, "eval_curtains=3", "callbacks=default",
-                                                          f"ckpt_path={RUNS / mix / 'checkpoints' / 'last.ckpt'}"], mix)]  # fmt: skip
+                     (f"{mix}_dp", "lc_active.evaluate", ["+experiment=synthetic_3curtains", r, *_tested(_last(mix))], mix)]
             # two more single changes: three times the training budget; the visibility-aware utility
             jobs += [(f"long_{preset}", "lc_active.train", ["+experiment=synthetic_3curtains", r, "trainer.max_steps=4500",
                                                             "eval_curtains=3"], None),
                      (f"vis_{preset}", "lc_active.train", ["+experiment=synthetic_visibility", r, "eval_curtains=3"], None),
                      (f"{dp}_s1", "lc_active.train", ["+experiment=synthetic_3curtains", r, "seed=1", "eval_curtains=3"], None),
-                     (f"unseen_long_{preset}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, "eval_curtains=3",
-                      "callbacks=default", f"ckpt_path={RUNS / f'long_{preset}' / 'checkpoints' / 'last.ckpt'}"], f"long_{preset}")]  # fmt: skip
+                     (f"unseen_long_{preset}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r,
+                                                                      *_tested(_last(f"long_{preset}"))], f"long_{preset}")]
             # the detector learns one street: SECOND's global augmentation (mirror, rotation, scaling), two seeds, on the
             # held-out and the unseen world
             for seed in (0, 1):
@@ -189,21 +197,19 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                 sweep = [] if seed == 0 else ["eval_curtains=3"]  # seed 0: the main job's command, as dp
                 jobs += [(aug, "lc_active.train", ["+experiment=synthetic_3curtains", r, "augmentation=second", f"seed={seed}",
                                                    *sweep], None),
-                         (f"unseen_{aug}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, "eval_curtains=3",
-                          "callbacks=default", f"ckpt_path={RUNS / aug / 'checkpoints' / 'last.ckpt'}"], aug)]  # fmt: skip
+                         (f"unseen_{aug}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, *_tested(_last(aug))], aug)]
             # issue 23, item 2: the error oracle's curtains on the main job's model (seed 0: the shipped model, exported
             # from dp_vkitti)
             jobs += [(f"errors_{dp}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", r, "planner=oracle_errors",
-                                                             "eval_curtains=3", "callbacks=default", "ckpt_path=synthetic_3curtains"], dp)]
+                                                             *_tested("synthetic_3curtains")], dp)]
             # issue 23, item 3: BatchNorm statistics frozen after the warm-up (training, curtain planning and evaluation
             # normalise alike), two seeds, against the main job's (population statistics at the end of fit)
             for seed in (0, 1):
                 name = f"bnfrozen_{preset}" + (f"_s{seed}" if seed else "")
-                ckpt = "synthetic_3curtains" if seed == 0 else RUNS / name / "checkpoints" / "last.ckpt"  # seed 0: shipped
+                ckpt = "synthetic_3curtains" if seed == 0 else _last(name)  # seed 0: the shipped model
                 jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "bn_statistics=frozen", f"seed={seed}",
                                                     "eval_curtains=3"], None),
-                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, "eval_curtains=3",
-                                                                   "callbacks=default", f"ckpt_path={ckpt}"], name)]  # fmt: skip
+                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, *_tested(ckpt)], name)]
             # findability with the new default: trained with ground-truth curtains (every training curtain), tested
             # with them; does a car only curtains see become detectable? (curtain_diagnostics splits seen / missed)
             jobs += [("oracle_trained_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
@@ -216,14 +222,12 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # training too, seed 0; at evaluation only it made 3 curtains add over 1 on the five study models
             jobs += [("memory_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "curtain_memory=true"], None)]
             # half of the training curtains from ground truth (frozen statistics; the earlier mix_vkitti ran before them),
-            # to be tested with DP + curtain memory (benchmarks/curtain_diagnostics.py ... curtain_memory=true)
-            # five seeds of it (its own test sweep uses the training's mixed planner, so it is no DP result), each
-            # tested with DP, and with DP + curtain memory (against the claims study's dp3_s<seed> and
-            # results/findability_slab/memory_dp3_s<seed>: benchmarks/paired_sweeps.py --welch)
+            # five seeds. Its own test sweep uses the training's mixed planner, so it is no DP result: each model is
+            # tested with DP, with DP + curtain memory and on the unseen world (against the claims study's dp3_s<seed>
+            # and results/findability_slab/memory_dp3_s<seed>: benchmarks/paired_sweeps.py --welch)
             for seed in range(5):
                 mixed = "mixfrozen_vkitti" + (f"_s{seed}" if seed else "")
-                test = ["+experiment=synthetic_3curtains", r, "eval_curtains=3", "callbacks=default",
-                        f"ckpt_path={RUNS / mixed / 'checkpoints' / 'last.ckpt'}"]
+                test = ["+experiment=synthetic_3curtains", r, *_tested(_last(mixed))]
                 jobs += [(mixed, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
                                                      "planner.oracle_fraction=0.5", f"seed={seed}", "eval_curtains=3"], None),
                          (f"memory_{mixed}", "lc_active.evaluate", [*test, "curtain_memory=true"], mixed),
@@ -234,15 +238,13 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # population statistics at the end of fit, the earlier default), seed 0 against bnfrozen_vkitti
             jobs += [("augfrozen_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "augmentation=second",
                                                               "eval_curtains=3"], None),
-                     ("unseen_augfrozen_vkitti", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, "eval_curtains=3",
-                      "callbacks=default", f"ckpt_path={RUNS / 'augfrozen_vkitti' / 'checkpoints' / 'last.ckpt'}"],
-                      "augfrozen_vkitti")]  # fmt: skip
+                     ("unseen_augfrozen_vkitti", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r,
+                                                                        *_tested(_last("augfrozen_vkitti"))], "augfrozen_vkitti")]
             # issue 21 with intervals: the claims study's five main models (the main job at seeds 0..4) on the world
             # outside every training range (their held-out test sweeps: results/claims_v3/runs/dp3_s<seed>)
             for seed in range(5):
-                jobs += [(f"unseen_dp3_s{seed}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r, "eval_curtains=3",
-                          "callbacks=default", f"ckpt_path={ROOT / 'results/claims_v3/runs' / f'dp3_s{seed}' / 'checkpoints/last.ckpt'}"],
-                          None)]  # fmt: skip
+                jobs += [(f"unseen_dp3_s{seed}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r,
+                                                                        *_tested(_last(ROOT / "results/claims_v3/runs" / f"dp3_s{seed}"))], None)]
     return jobs
 
 

@@ -40,3 +40,20 @@ def test_ignoring_cars_equals_removing_them_and_their_detections():
     assert subset != evaluate([gt], [dt])  # the ignored car and its detection did count before
     assert counted_gt([D.only(gt, keep)])["moderate"] == 3
     assert D.only(gt, keep)["name"].tolist() == ["Car", "Van", "Car", "Car"] and gt["name"].tolist() == ["Car"] * 4
+
+
+def test_the_printed_report_reads_back():
+    report = "\n".join([
+        "200 test frames, 1 curtains, detector x.ckpt, loop of +experiment=synthetic_3curtains (utility entropy, calibration None)",
+        f"{'planner':<28}{'returns/curtain':>16}{'on GT cars':>12}{'cars w/ LiDAR pt':>18}{'cars w/ curtain pt':>20}"
+        f"{'of those w/o LiDAR pt':>23}{'(reached/cars)':>16}",
+        f"{'frontoparallel_uncertainty':<28}{1124:>16.0f}{0.032:>12.1%}{0.428:>18.1%}{0.189:>20.1%}{0.079:>23.1%}{'42/530':>16}",
+        "", "3D AP@0.5 moderate, R11 / R40, after 0..1 curtains, ...",
+        f"{'planner':<28}{'cars':>8}{'moderate':>10}{'k=0':>14}{'k=1':>14}",
+        f"{'frontoparallel_uncertainty':<28}{'missed':>8}{208:>10}" + "".join(f"{a:>8.1f} /{b:>5.1f}" for a, b in [(0.0, 0.0), (5.4, 1.3)]),
+        f"{'frontoparallel_uncertainty':<28}{'far':>8}{98:>10}" + "".join(f"{a:>8.1f} /{b:>5.1f}" for a, b in [(41.3, 39.6), (43.8, 44.0)]),
+    ])
+    reached, ap = D.read_report(report)
+    assert reached == {"frontoparallel_uncertainty": 7.9}
+    assert ap == {("frontoparallel_uncertainty", "missed"): (208, [(0.0, 0.0), (5.4, 1.3)]),
+                  ("frontoparallel_uncertainty", "far"): (98, [(41.3, 39.6), (43.8, 44.0)])}

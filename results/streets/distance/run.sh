@@ -13,16 +13,16 @@ for s in 0 1 2 3 4; do
 done
 # the summary: mean and 95 % t-interval over the five seeds of each subset's AP, and the unseen / test ratio
 python - > results/streets/distance/summary.txt <<'PY'
-import re, sys
+import sys
 sys.path.insert(0, "benchmarks")
 from claims_stats import t_interval
-rows = {}  # (world, subset) -> per seed [(R11, R40) at k=0, at k=1]
+from curtain_diagnostics import read_report
+rows = {}  # (world, subset) -> per seed [moderate cars, R11 and R40 at k=0, R11 and R40 at k=1]
 for s in range(5):
     for world in ("test", "unseen"):
-        for line in open(f"results/streets/distance/dp3_s{s}_{world}.txt"):
-            m = re.match(r"dp\s+(seen|missed|near|far)\s+(\d+)\s+([\d.]+) /\s*([\d.]+)\s+([\d.]+) /\s*([\d.]+)", line)
-            if m:
-                rows.setdefault((world, m[1]), []).append([float(v) for v in m.groups()[1:]])
+        _, aps = read_report(open(f"results/streets/distance/dp3_s{s}_{world}.txt").read())
+        for (_, subset), (moderate, per_k) in aps.items():
+            rows.setdefault((world, subset), []).append([moderate, *per_k[0], *per_k[1]])
 print("3D AP@0.5 moderate, the claims study's five main models (dp3_s0..4), mean [95 % t-interval] over seeds")
 print(f"{'subset':<8}{'moderate cars':>14}{'test, k=0 R11':>20}{'unseen, k=0 R11':>20}{'unseen/test':>13}"
       f"{'test, k=0 R40':>20}{'unseen, k=0 R40':>20}{'test +1 curtain R11':>22}{'unseen +1 R11':>18}")
