@@ -300,6 +300,18 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                                                     "eval_curtains=3"], None),
                          (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r,
                                                                    *_tested(_last(name))], name)]
+            # issue 23, item 1: a schedule from ground-truth to DP training curtains (lc_active/callbacks/oracle_schedule.py:
+            # the ground-truth share falls linearly from 1 at the first step to 0 at the last), five seeds, tested like the
+            # constant mixture above (mixfrozen_vkitti: the same number of ground-truth curtains, in another order)
+            for seed in range(5):
+                name = "schedule_vkitti" + (f"_s{seed}" if seed else "")
+                test = ["+experiment=synthetic_3curtains", r, *_tested(_last(name))]
+                jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle", "planner.oracle_fraction=1.0",
+                                                    "oracle_final_fraction=0.0", f"seed={seed}", "eval_curtains=3"], None),
+                         (f"dp_{name}", "lc_active.evaluate", test, name),
+                         (f"memory_{name}", "lc_active.evaluate", [*test, "curtain_memory=true"], name),
+                         (f"unseen_memory_{name}", "lc_active.evaluate",
+                          ["+experiment=synthetic_unseen_world", *test[1:], "curtain_memory=true"], name)]
     return jobs
 
 

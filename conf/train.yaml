@@ -35,5 +35,6 @@ object_height_m: [1.38, 1.75]  # heights of the cars the slab model looks for, u
 calibration: null        # planner's map from sigmoid(scale*logit + bias): null (paper: raw sigmoid) | {scale: S, bias: B} (Platt scaling, benchmarks/calibration.py; conf/experiment/synthetic_visibility_calibrated.yaml)
 return_feature: intensity  # feature channel of curtain returns: intensity (paper) | one (as LiDAR; an ablation)
 bn_statistics: frozen  # BatchNorm statistics: frozen (population statistics taken at the end of the warm-up and kept by every later training step: training, curtain planning and evaluation normalise alike; the default since results/findability.md) | population (re-estimated over the training inputs at the end of fit; the test sweep and checkpoints/last.ckpt use them) | running (PyTorch's running averages, as trained); lc_active/callbacks/population_bn.py
+oracle_final_fraction: null  # planner=oracle: the share of training curtains placed from ground truth falls linearly from planner.oracle_fraction (first step) to this (last step); null = constant (lc_active/callbacks/oracle_schedule.py)
 test: true               # run the test-set sweep after training
 ckpt_path: null          # resume from this checkpoint (e.g. ${paths.output_dir}/checkpoints/last.ckpt)

@@ -23,6 +23,9 @@ population_bn:  # bn_statistics=frozen: population statistics after freeze_at of
   frames: 400
   batch: 16
   freeze_at: 0.4  # bn_statistics=frozen: taken and frozen after this share of the steps (the one-cycle warm-up)
+oracle_schedule:  # oracle_final_fraction set: the ground-truth share of training curtains falls linearly from planner.oracle_fraction to it
+  _target_: lc_active.callbacks.oracle_schedule.OracleFractionSchedule
+  final_fraction: ${oracle_final_fraction}
 checkpoint:
   _target_: lightning.pytorch.callbacks.ModelCheckpoint
   dirpath: ${paths.output_dir}/checkpoints
