@@ -312,6 +312,15 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          (f"memory_{name}", "lc_active.evaluate", [*test, "curtain_memory=true"], name),
                          (f"unseen_memory_{name}", "lc_active.evaluate",
                           ["+experiment=synthetic_unseen_world", *test[1:], "curtain_memory=true"], name)]
+            # issue 21, one change against the main job: box residuals and direction trained only on the positives of
+            # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without
+            # one, results/streets.md section 9), five seeds, on the held-out and the unseen world (against dp3_s<seed>)
+            for seed in range(5):
+                name = "haspoints_vkitti" + (f"_s{seed}" if seed else "")
+                jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "model.regress_min_points=1",
+                                                    f"seed={seed}", "eval_curtains=3"], None),
+                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r,
+                                                                   *_tested(_last(name)), "model.regress_min_points=1"], name)]
     return jobs
 
 

@@ -29,6 +29,7 @@ anchor_rotations: [0.0, 1.5707963267948966]
 matched_threshold: 0.6
 unmatched_threshold: 0.45
 matching: nearest_bev            # SECOND's; "rotated" (rotated BEV IoU) for anchors at other headings (model=second_cpu_headings)
+regress_min_points: 0           # SECOND: every positive anchor regresses its box; N > 0: only those on a GT car with >= N input points (results/streets.md)
 focal_alpha: 0.25
 focal_gamma: 2.0
 cls_weight: 1.0

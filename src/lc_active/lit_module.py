@@ -53,7 +53,7 @@ class ActiveDetectorModule(L.LightningModule):
                 if isinstance(m, torch.nn.modules.batchnorm._BatchNorm):
                     m.eval()
         outputs = self.detector(batch.points, len(scenes))
-        losses = self.detector.loss(outputs, training_targets(scenes.boxes, scenes.names, self.classes))
+        losses = self.detector.loss(outputs, training_targets(scenes.boxes, scenes.names, self.classes), batch.points)
         bs = len(scenes)
         self.log("train/loss", losses["loss"], prog_bar=True, batch_size=bs)
         for key in ("cls", "loc", "dir"):
@@ -78,7 +78,7 @@ class ActiveDetectorModule(L.LightningModule):
         """Validation loss on the single-beam cloud; AP sweeps are computed by the curtain-sweep callback."""
         scenes = batch.scenes
         outputs = self.detector(batch.points, len(scenes))
-        losses = self.detector.loss(outputs, training_targets(scenes.boxes, scenes.names, self.classes))
+        losses = self.detector.loss(outputs, training_targets(scenes.boxes, scenes.names, self.classes), batch.points)
         self.log("val/loss", losses["loss"], prog_bar=True, batch_size=len(scenes), sync_dist=True)
 
     def test_step(self, batch, batch_idx: int) -> None:

@@ -313,3 +313,51 @@ def test_forward_is_bit_identical_at_two_threads_and_matches_one_thread():
     for d in dets[1:]:
         for a, b in zip(d, dets[0]):
             assert torch.equal(a["boxes"], b["boxes"]) and torch.equal(a["scores"], b["scores"])
+
+
+# ---------------------------------------------------------------- box targets only where the car has points
+def test_regressed_positives_by_hand():
+    from lc_active.models.second.targets import regressed_positives
+
+    gt = [torch.tensor([[10.0, 0.0, -1.0, 4.0, 2.0, 1.5, 0.0], [10.0, 5.0, -1.0, 4.0, 2.0, 1.5, math.pi / 2]]),
+          torch.zeros(0, 7)]
+    # sample 0: two points in car 0 (one 5 cm outside its side: within the 0.1 m margin), one in car 1's rotated
+    # footprint (1.9 m along its heading, ego y), one in nobody's; sample 1's point lies in car 0 of sample 0
+    points = torch.tensor([[0, 11.0, 0.5, -1.0, 1.0], [0, 10.0, 1.05, -1.0, 1.0], [0, 10.0, 6.9, -1.0, 1.0],
+                           [0, 30.0, 0.0, -1.0, 1.0], [1, 10.0, 0.0, -1.0, 1.0]])
+    matched = torch.tensor([[0, 1, -1, 0, 1], [-1, -1, -1, -1, -1]])
+    assert regressed_positives(matched, gt, points, 1).tolist() == [[True, True, False, True, True], [False] * 5]
+    assert regressed_positives(matched, gt, points, 2).tolist() == [[True, False, False, True, False], [False] * 5]
+    assert regressed_positives(matched, gt, points, 3).tolist() == [[False] * 5, [False] * 5]
+
+
+def test_without_points_on_a_car_only_its_class_is_trained():
+    torch.manual_seed(0)
+    pts, gt = make_scene(0)  # two cars with points
+    hidden = torch.tensor([[15.0, -9.0, -1.0, 3.9, 1.6, 1.56, 0.0]])  # a third labelled car, beyond the ground: no point
+    gts = [torch.cat((gt, hidden))]
+    m = tiny(regress_min_points=1)
+    out = m(batch_points([pts]), 1)
+    with pytest.raises(ValueError, match="input cloud"):
+        m.loss(out, gts)
+    out["box_preds"].retain_grad()
+    out["cls_logits"].retain_grad()
+    losses = m.loss(out, gts, batch_points([pts]))
+    losses["loss"].backward()
+    from lc_active.models.second.targets import assign_targets
+
+    t = assign_targets(m.anchors.reshape(-1, 7), gts, **m.assign_cfg)
+    on_hidden = (t["matched_gt"][0] == 2).view(m.anchor_grid_shape)
+    on_seen = ((t["matched_gt"][0] == 0) | (t["matched_gt"][0] == 1)).view(m.anchor_grid_shape)
+    assert on_hidden.any() and on_seen.any()
+    box_grad = out["box_preds"].grad[0].abs().sum(-1)
+    assert (box_grad[on_hidden] == 0).all() and (box_grad[on_seen] > 0).all()
+    assert (out["cls_logits"].grad[0][on_hidden] != 0).all()  # still a positive for the classifier
+    assert losses["num_regressed"] == int(on_seen.sum()) and losses["num_pos"] == int((on_seen | on_hidden).sum())
+    # with points on every car the loss is SECOND's
+    second = tiny()
+    second.load_state_dict(m.state_dict())
+    out2 = second(batch_points([pts]), 1)
+    torch.testing.assert_close(m.loss(out2, [gt], batch_points([pts]))["loss"], second.loss(out2, [gt])["loss"])
+    with pytest.raises(ValueError, match="regress_min_points"):
+        tiny(regress_min_points=-1)

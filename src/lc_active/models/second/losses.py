@@ -56,12 +56,16 @@ def second_loss(
     smooth_l1_sigma: float = 3.0,
     loc_weight: float = 2.0,
     dir_weight: float = 0.2,
+    regress: torch.Tensor | None = None,
 ) -> dict[str, torch.Tensor]:
     """Total SECOND loss.
 
     Args (A = anchors per sample, flattened in (R, NY, NX) order):
         cls_logits (B, A); box_preds (B, A, 7); dir_logits (B, A, n_bins);
         labels (B, A) in {-1 ignore, 0 negative, 1 positive}; reg_targets (B, A, 7); dir_targets (B, A) int64.
+        regress: (B, A) bool, the positives whose box residuals and direction are trained (``None``: all of them,
+            SECOND). The others keep their classification target; every weight is still divided by the number of
+            all positives, so a regressed anchor weighs what it weighs in SECOND.
     Returns dict of scalars: ``loss`` = cls_weight * cls + loc_weight * loc + dir_weight * dir, and the
     unweighted ``cls``, ``loc``, ``dir`` terms (each already normalised by positives and batch size).
     """
@@ -70,6 +74,8 @@ def second_loss(
     cared = (labels >= 0).to(cls_logits.dtype)
     norm = pos.sum(dim=1, keepdim=True).clamp_min(1.0)  # (B, 1)
     cls_w, reg_w = cared / norm, pos / norm
+    if regress is not None:
+        reg_w = reg_w * regress.to(reg_w.dtype)
 
     cls = (sigmoid_focal_loss(cls_logits, pos, focal_alpha, focal_gamma) * cls_w).sum() / bsz
     bp, bt = add_sin_difference(box_preds, reg_targets)

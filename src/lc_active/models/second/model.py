@@ -21,7 +21,7 @@ from .backbone import RPN, AnchorHead
 from .losses import second_loss
 from .middle import SpMiddleFHD
 from .postprocess import decode_predictions
-from .targets import assign_targets, check_matching
+from .targets import assign_targets, check_matching, regressed_positives
 from .voxelize import MeanVFE, Voxelizer
 
 __all__ = ["SECOND", "one_cpu_thread"]
@@ -86,6 +86,7 @@ class SECOND(nn.Module):
         matched_threshold: float = 0.6,
         unmatched_threshold: float = 0.45,
         matching: str = "nearest_bev",
+        regress_min_points: int = 0,
         focal_alpha: float = 0.25,
         focal_gamma: float = 2.0,
         cls_weight: float = 1.0,
@@ -115,6 +116,9 @@ class SECOND(nn.Module):
         check_matching(matching, anchor_rotations)
         self.assign_cfg = dict(matched_threshold=matched_threshold, unmatched_threshold=unmatched_threshold,
                                num_dir_bins=num_dir_bins, dir_offset=dir_offset, matching=matching)
+        if regress_min_points < 0:
+            raise ValueError(f"regress_min_points must be >= 0, got {regress_min_points}")
+        self.regress_min_points = int(regress_min_points)
         self.loss_cfg = dict(focal_alpha=focal_alpha, focal_gamma=focal_gamma, cls_weight=cls_weight,
                              smooth_l1_sigma=smooth_l1_sigma, loc_weight=loc_weight, dir_weight=dir_weight)
         self.post_cfg = dict(score_threshold=score_threshold, nms_iou_threshold=nms_iou_threshold,
@@ -150,22 +154,33 @@ class SECOND(nn.Module):
         out["num_voxels"] = vox["voxels_per_sample"]
         return out
 
-    def loss(self, outputs: Mapping[str, torch.Tensor], gt_boxes: Sequence[torch.Tensor]) -> dict[str, torch.Tensor]:
-        """Training loss. ``gt_boxes``: B tensors (M_b, 7) ego boxes (M_b may be 0).
+    def loss(self, outputs: Mapping[str, torch.Tensor], gt_boxes: Sequence[torch.Tensor],
+             points: torch.Tensor | None = None) -> dict[str, torch.Tensor]:
+        """Training loss. ``gt_boxes``: B tensors (M_b, 7) ego boxes (M_b may be 0); ``points``: the (P, 5) input
+        cloud ``(batch_index, x, y, z, feature)`` ego, needed with ``regress_min_points > 0``: a positive anchor's
+        box residuals and direction are then trained only where its GT box (grown by ``targets.POINT_MARGIN_M``) holds at
+        least that many input points (:func:`regressed_positives`).
 
-        Returns scalars ``loss`` (differentiable) and detached ``cls``, ``loc``, ``dir``, plus ``num_pos``.
+        Returns scalars ``loss`` (differentiable) and detached ``cls``, ``loc``, ``dir``, plus ``num_pos`` and
+        ``num_regressed``.
         """
         bsz = outputs["cls_logits"].shape[0]
         if len(gt_boxes) != bsz:
             raise ValueError(f"got {len(gt_boxes)} GT lists for a batch of {bsz}")
         t = assign_targets(self.anchors.reshape(-1, 7), gt_boxes, **self.assign_cfg)
+        regress = None
+        if self.regress_min_points > 0:
+            if points is None:
+                raise ValueError("regress_min_points > 0 needs the input cloud: call loss(outputs, gt_boxes, points)")
+            regress = regressed_positives(t["matched_gt"], gt_boxes, points, self.regress_min_points)
         out = second_loss(
             outputs["cls_logits"].reshape(bsz, -1),
             outputs["box_preds"].reshape(bsz, -1, 7),
             outputs["dir_logits"].reshape(bsz, -1, outputs["dir_logits"].shape[-1]),
-            t["labels"], t["reg_targets"], t["dir_targets"], **self.loss_cfg,
+            t["labels"], t["reg_targets"], t["dir_targets"], **self.loss_cfg, regress=regress,
         )
         out["num_pos"] = (t["labels"] == 1).sum().detach()
+        out["num_regressed"] = out["num_pos"] if regress is None else regress.sum().detach()
         return out
 
     @torch.no_grad()

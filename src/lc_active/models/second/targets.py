@@ -6,6 +6,9 @@ aligned with them, and its positives carry a heading residual of up to 45 degree
 the rotated rectangles themselves (:func:`lc_active.geometry.iou.bev_iou`); with anchors at more headings (e.g.
 0, 45, 90, 135 degrees) a GT box then matches the anchors of the nearest heading, with a residual of at most
 half their spacing.
+
+``regressed_positives`` picks the positives whose box is trained when ``regress_min_points > 0``: those on a car that
+the input cloud has points on (a car without any is labelled, but nothing in the cloud says where its box is).
 """
 
 from __future__ import annotations
@@ -15,13 +18,19 @@ from typing import Sequence
 
 import torch
 
+from lc_active.geometry.boxes import points_in_boxes
 from lc_active.geometry.iou import bev_iou
 
 from .box_coder import encode_boxes
 
-__all__ = ["MATCHINGS", "check_matching", "limit_period", "nearest_bev_aabb", "aligned_iou", "assign_targets", "direction_target"]
+__all__ = ["MATCHINGS", "check_matching", "limit_period", "nearest_bev_aabb", "aligned_iou", "assign_targets", "direction_target",
+           "regressed_positives", "POINT_MARGIN_M"]
 
 MATCHINGS = ("nearest_bev", "rotated")
+
+#: GT boxes are grown by this (m) on every side when counting their input points: the points lie on the surface,
+#: i.e. on the box boundary (the oracle planner and ``benchmarks/box_regression.py`` count alike).
+POINT_MARGIN_M = 0.1
 
 
 def limit_period(val: torch.Tensor, offset: float = 0.5, period: float = math.pi) -> torch.Tensor:
@@ -137,3 +146,26 @@ def assign_targets(
         "dir_targets": torch.where(pos, dirs, torch.zeros_like(dirs)),
         "matched_gt": torch.where(pos, anchor_gt, torch.full_like(anchor_gt, -1)),
     }
+
+
+def regressed_positives(matched_gt: torch.Tensor, gt_boxes: Sequence[torch.Tensor], points: torch.Tensor,
+                        min_points: int, margin_m: float = POINT_MARGIN_M) -> torch.Tensor:
+    """(B, A) bool: the positive anchors whose GT box holds at least ``min_points`` points of the input cloud.
+
+    Args:
+        matched_gt: (B, A) int64, each anchor's GT index in its sample's list, -1 where not positive
+            (``assign_targets``).
+        gt_boxes: B tensors (M_b, 7) ego boxes, as given to ``assign_targets``.
+        points: (P, 5+) the input cloud ``(batch_index, x, y, z, ...)`` ego (every source: LiDAR and curtains).
+        min_points: the fewest points a box must hold; margin_m: its growth on every side (m).
+    """
+    bsz = matched_gt.shape[0]
+    m = max([int(g.shape[0]) for g in gt_boxes] + [1])
+    held = torch.zeros((bsz, m + 1), dtype=torch.bool, device=matched_gt.device)  # column m: "no GT" (index -1)
+    for b, g in enumerate(gt_boxes):  # B small per-sample counts, not a hot loop
+        if g.shape[0]:
+            g = g.to(points.device, points.dtype).reshape(-1, 7)
+            counts = points_in_boxes(points[points[:, 0] == b, 1:4], torch.nan_to_num(g), margin_m).sum(0)
+            held[b, : g.shape[0]] = (counts >= min_points).to(held.device)
+    index = torch.where(matched_gt >= 0, matched_gt, torch.full_like(matched_gt, m))
+    return torch.gather(held, 1, index)
