@@ -48,6 +48,12 @@ for s in 0 1 2; do
     diagnose $run/checkpoints/last.ckpt $world $here/headings4_s${s}_$world.txt model=second_cpu_headings
   done
 done
+# box residuals and direction trained only on cars with input points (model.regress_min_points=1, haspoints_vkitti[_s1..])
+for s in 0 1 2 3 4; do
+  run=results/streets/runs/haspoints_vkitti$([ $s = 0 ] || echo _s$s)
+  [ -s $run/sweep_test.csv ] || continue
+  for world in test unseen; do diagnose $run/checkpoints/last.ckpt $world $here/haspoints_s${s}_$world.txt model.regress_min_points=1; done
+done
 python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_test.txt" --worlds dp3 headings4 --seeds 0 1 2 \
   --subsets aligned oblique seen near --label "the main job (dp3) against anchors at four headings (headings4), seeds 0-2, test world" \
   > $here/summary_headings4.txt
@@ -64,3 +70,8 @@ done
 # what the single beam shows of a car, by heading, on every world (benchmarks/beam_segments.py)
 [ -s $here/segments.txt ] || python benchmarks/beam_segments.py --worlds avenue oldtown suburb arterial test factor_parking unseen \
   > $here/segments.txt
+for world in test unseen; do
+  python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds dp3 haspoints --seeds 0 1 2 3 4 \
+    --subsets aligned oblique seen near --label "the main job (dp3) against box targets only on cars with points (haspoints), $world world" \
+    > $here/summary_haspoints_$world.txt
+done

@@ -32,3 +32,8 @@ for s in 0 1 2; do
 done
 # the 64-beam-only model (mb64_frozen_vkitti), on its own 64-beam clouds
 probe results/streets/runs/mb64_frozen_vkitti/checkpoints/last.ckpt $here/mb64_s0.txt lidar=multi_beam lidar.num_beams=64
+# box residuals and direction trained only on cars with input points (haspoints_vkitti[_s1..], model.regress_min_points=1)
+for s in 0 1 2 3 4; do
+  probe results/streets/runs/haspoints_vkitti$([ $s = 0 ] || echo _s$s)/checkpoints/last.ckpt $here/haspoints_s$s.txt \
+    model.regress_min_points=1
+done

@@ -201,13 +201,16 @@ class OraclePlanner(DPPlanner):
             )
         if len(scenes) != utilities_map.shape[0]:
             raise ValueError(f"{len(scenes)} scenes for {utilities_map.shape[0]} maps")
-        utilities = self.target_utilities(scenes, cloud, detections, utilities_map, grid).to(utilities_map.device)
+        from_gt = None
         if self.oracle_fraction < 1.0:
-            where = generator.device if generator is not None else utilities.device
-            from_gt = torch.rand(len(scenes), generator=generator, device=where).to(utilities.device) < self.oracle_fraction
-            if not bool(from_gt.all()):
-                entropy = self.utilities(utilities_map, grid).to(utilities.dtype)  # the paper's DP utilities
-                utilities = torch.where(from_gt.view(-1, 1, 1), utilities, entropy)
+            where = generator.device if generator is not None else utilities_map.device
+            from_gt = torch.rand(len(scenes), generator=generator, device=where).to(utilities_map.device) < self.oracle_fraction
+            if not bool(from_gt.any()):  # every curtain by the DP: the ground-truth utilities are not needed
+                return self.plan_utilities(self.utilities(utilities_map, grid).to(torch.float64), generator)
+        utilities = self.target_utilities(scenes, cloud, detections, utilities_map, grid).to(utilities_map.device)
+        if from_gt is not None and not bool(from_gt.all()):
+            entropy = self.utilities(utilities_map, grid).to(utilities.dtype)  # the paper's DP utilities
+            utilities = torch.where(from_gt.view(-1, 1, 1), utilities, entropy)
         return self.plan_utilities(utilities, generator)
 
 
