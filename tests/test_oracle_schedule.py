@@ -44,6 +44,25 @@ def test_every_curtain_of_a_training_step_is_planned_with_that_steps_share(compo
     assert len({step for step, _ in calls}) >= 3  # curtains on several steps, each at its own share
 
 
+def test_a_scheduled_model_is_evaluated_with_the_final_share(compose, smoke_data, tmp_path):
+    schedule = ["planner=oracle", "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0"]
+    fit_recording_shares(compose, smoke_data, tmp_path / "fit", *schedule)
+    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1", *schedule, "callbacks=default",
+                   f"ckpt_path={tmp_path / 'fit' / 'checkpoints' / 'last.ckpt'}", "eval_curtains=2",
+                   "trainer.enable_progress_bar=false"], tmp_path / "eval", config_name="evaluate")
+    datamodule, module, trainer = build(cfg)  # as lc_active.evaluate does, with the planner's calls recorded
+    planner, shares = datamodule.loop.planner, []
+    plan = planner.plan
+
+    def recording_plan(*args, **kwargs):
+        shares.append(planner.oracle_fraction)
+        return plan(*args, **kwargs)
+
+    planner.plan = recording_plan
+    trainer.test(module, datamodule=datamodule, ckpt_path=cfg.ckpt_path)
+    assert shares and all(share == 0.0 for share in shares)  # not the configured 1.0: the DP's curtains
+
+
 def test_without_a_final_share_the_planners_share_stays(compose, smoke_data, tmp_path):
     calls = fit_recording_shares(compose, smoke_data, tmp_path, "planner=oracle", "planner.oracle_fraction=0.5")
     assert calls and all(share == 0.5 for _, share in calls)

@@ -14,7 +14,8 @@ falls linearly from the planner's ``oracle_fraction`` at the first step to ``ora
 
 With ``planner.oracle_fraction=1`` and a final fraction of 0, the mean share over training is 0.5, as in the
 constant mixture: the same number of ground-truth curtains, in another order. After fit the planner keeps the final
-fraction (the test sweep of a schedule to 0 is the DP's).
+fraction, and a test run (after fit, or ``lc_active.evaluate`` of the checkpoint with the same settings) starts from
+it: the test sweep of a schedule to 0 is the DP's.
 """
 
 from __future__ import annotations
@@ -74,3 +75,8 @@ class OracleFractionSchedule(L.Callback):
         # next step's share is set here, after the optimiser step has advanced global_step
         if self.final_fraction is not None:
             self._set(trainer)
+
+    def on_test_start(self, trainer: L.Trainer, pl_module: L.LightningModule) -> None:
+        # the curtains the trained detector was handed over to, also when a checkpoint is evaluated without a fit
+        if self.final_fraction is not None:
+            self._planner(trainer).oracle_fraction = self.final_fraction

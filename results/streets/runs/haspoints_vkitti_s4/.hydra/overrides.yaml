@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- model.regress_min_points=1
+- seed=4
+- eval_curtains=3
