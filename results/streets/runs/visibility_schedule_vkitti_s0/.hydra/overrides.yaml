@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.5928
+- calibration.bias=1.564
+- callbacks=default
+- ckpt_path=results/streets/runs/schedule_vkitti/checkpoints/last.ckpt
+- eval_curtains=3
