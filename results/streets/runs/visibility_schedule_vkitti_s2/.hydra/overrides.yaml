@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.5889
+- calibration.bias=1.5644
+- callbacks=default
+- ckpt_path=results/streets/runs/schedule_vkitti_s2/checkpoints/last.ckpt
+- eval_curtains=3

@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.6253
+- calibration.bias=1.7129
+- callbacks=default
+- ckpt_path=results/streets/runs/schedule_vkitti_s3/checkpoints/last.ckpt
+- eval_curtains=3

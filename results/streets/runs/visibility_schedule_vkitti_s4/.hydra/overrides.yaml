@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.6503
+- calibration.bias=1.6789
+- callbacks=default
+- ckpt_path=results/streets/runs/schedule_vkitti_s4/checkpoints/last.ckpt
+- eval_curtains=3
