@@ -313,7 +313,9 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          (f"unseen_memory_{name}", "lc_active.evaluate",
                           ["+experiment=synthetic_unseen_world", *test[1:], "curtain_memory=true"], name),
                          # the error oracle's curtains on it: the gain the DP's share is judged against (issue 23, item 5)
-                         (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
+                         (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name),
+                         # and ground-truth curtains (every car worth 1)
+                         (f"oracle_schedule_vkitti_s{seed}", "lc_active.evaluate", [*test, "planner=oracle"], name)]
             # issue 21, one change against the main job: box residuals and direction trained only on the positives of
             # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without
             # one, results/streets.md section 9), five seeds, on the held-out and the unseen world (against dp3_s<seed>)
