@@ -18,12 +18,8 @@ def test_the_share_falls_linearly_from_the_planners_to_the_final_one():
         OracleFractionSchedule(final_fraction=1.5)
 
 
-def fit_recording_shares(compose, smoke_data, tmp_path, *overrides):
-    """Fit 5 steps; returns ``(global_step, oracle_fraction)`` at every call of the training planner."""
-    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1", "trainer.max_steps=5",
-                   "bn_statistics=running", "trainer.enable_progress_bar=false", "~callbacks.val_sweep",
-                   "trainer.limit_val_batches=0", "test=false", *overrides], tmp_path)
-    datamodule, module, trainer = build(cfg)
+def record_shares(datamodule, trainer) -> list[tuple[int, float]]:
+    """``(global_step, oracle_fraction)`` at every later call of the loop's planner (filled in as it plans)."""
     planner, calls = datamodule.loop.planner, []
     plan = planner.plan
 
@@ -32,6 +28,16 @@ def fit_recording_shares(compose, smoke_data, tmp_path, *overrides):
         return plan(*args, **kwargs)
 
     planner.plan = recording_plan
+    return calls
+
+
+def fit_recording_shares(compose, smoke_data, tmp_path, *overrides):
+    """Fit 5 steps; returns ``(global_step, oracle_fraction)`` at every call of the training planner."""
+    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1", "trainer.max_steps=5",
+                   "bn_statistics=running", "trainer.enable_progress_bar=false", "~callbacks.val_sweep",
+                   "trainer.limit_val_batches=0", "test=false", *overrides], tmp_path)
+    datamodule, module, trainer = build(cfg)
+    calls = record_shares(datamodule, trainer)
     trainer.fit(module, datamodule=datamodule)
     return calls
 
@@ -51,16 +57,9 @@ def test_a_scheduled_model_is_evaluated_with_the_final_share(compose, smoke_data
                    f"ckpt_path={tmp_path / 'fit' / 'checkpoints' / 'last.ckpt'}", "eval_curtains=2",
                    "trainer.enable_progress_bar=false"], tmp_path / "eval", config_name="evaluate")
     datamodule, module, trainer = build(cfg)  # as lc_active.evaluate does, with the planner's calls recorded
-    planner, shares = datamodule.loop.planner, []
-    plan = planner.plan
-
-    def recording_plan(*args, **kwargs):
-        shares.append(planner.oracle_fraction)
-        return plan(*args, **kwargs)
-
-    planner.plan = recording_plan
+    calls = record_shares(datamodule, trainer)
     trainer.test(module, datamodule=datamodule, ckpt_path=cfg.ckpt_path)
-    assert shares and all(share == 0.0 for share in shares)  # not the configured 1.0: the DP's curtains
+    assert calls and all(share == 0.0 for _, share in calls)  # not the configured 1.0: the DP's curtains
 
 
 def test_without_a_final_share_the_planners_share_stays(compose, smoke_data, tmp_path):

@@ -14,27 +14,6 @@ for s in 0 1 2 3 4; do
       curtain_memory=true --planners dp > $out.part 2> $out.log && mv $out.part $out; }
   done
 done
-python - > $here/summary.txt <<'PY'
-import sys
-from pathlib import Path
-sys.path.insert(0, "benchmarks")
-from claims_stats import t_interval, welch
-from curtain_diagnostics import read_report
-here = Path("results/findability_slab/mixed_seeds")
-ap, reach = {}, {}  # (model, subset) -> per seed [(R11, R40) at k = 0..3]; model -> per seed share reached
-for f in sorted(here.glob("*_s[0-9].txt")):
-    model = f.stem.rsplit("_", 1)[0]
-    reached, aps = read_report(f.read_text())
-    reach.setdefault(model, []).append(reached["dp"])
-    for (_, subset), (_, per_k) in aps.items():
-        ap.setdefault((model, subset), []).append(per_k)
-print("three DP curtains with curtain memory, 200 test frames; mean [95 % t-interval] over seeds; a - b: Welch")
-for model, shares in reach.items():
-    print(f"{model}: {len(shares)} seeds, cars without a beam point that a curtain reaches: {t_interval(shares)} %")
-for subset in ("missed", "seen"):
-    for k, r, what in ((3, 0, "R11, 3 curtains"), (3, 1, "R40, 3 curtains"), (1, 0, "R11, 1 curtain"), (1, 1, "R40, 1 curtain")):
-        a, b = ([per_k[k][r] for per_k in ap.get((m, subset), [])] for m in ("mixed", "dp3"))
-        if a and b:
-            print(f"AP on {subset} cars, {what}: mixed {t_interval(a)}, dp3 {t_interval(b)}, mixed - dp3 {welch(a, b) if min(len(a), len(b)) > 1 else 'n/a'}")
-PY
+python benchmarks/missed_summary.py --compare mixed --models "dp3=$here/dp3_s[0-9].txt" "mixed=$here/mixed_s[0-9].txt" \
+  > $here/summary.txt
 cat $here/summary.txt
