@@ -315,7 +315,21 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          # the error oracle's curtains on it: the gain the DP's share is judged against (issue 23, item 5)
                          (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name),
                          # and ground-truth curtains (every car worth 1)
-                         (f"oracle_schedule_vkitti_s{seed}", "lc_active.evaluate", [*test, "planner=oracle"], name)]
+                         (f"oracle_schedule_vkitti_s{seed}", "lc_active.evaluate", [*test, "planner=oracle"], name),
+                         # the planner's map: the car probabilities instead of their entropy (curtains to likely cars)
+                         (f"probability_{name}", "lc_active.evaluate", [*test, "utility=probability"], name),
+                         (f"unseen_probability_{name}", "lc_active.evaluate",
+                          ["+experiment=synthetic_unseen_world", *test[1:], "utility=probability"], name)]
+            # issue 23, "DP beats every baseline" on the schedule: the three baselines strongest after one curtain in the
+            # claims study v3, each trained on the same schedule towards its own curtains (+planner@planner.fallback)
+            # and tested with them, three seeds, against schedule_vkitti[_s<seed>] (DP)
+            for baseline in ("random", "fixed_30", "frontoparallel_uncertainty"):
+                for seed in range(3):
+                    name = f"schedule_{baseline}_vkitti" + (f"_s{seed}" if seed else "")
+                    jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
+                                                        "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0",
+                                                        f"+planner@planner.fallback={baseline}", f"seed={seed}",
+                                                        "eval_curtains=3"], None)]
             # issue 21, one change against the main job: box residuals and direction trained only on the positives of
             # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without
             # one, results/streets.md section 9), five seeds, on the held-out and the unseen world (against dp3_s<seed>)

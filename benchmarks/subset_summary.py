@@ -28,6 +28,7 @@ def summary(pattern: str, worlds: tuple[str, str], subsets: list[str], seeds: li
             for (_, subset), (moderate, per_k) in aps.items():
                 rows.setdefault((world, subset), []).append([moderate, *per_k[0], *per_k[1]])
     a, b = worlds
+    subsets = subsets or [subset for subset in SUBSETS if (a, subset) in rows and (b, subset) in rows]  # older printouts lack "all"
     heads = [f"{a}, k=0 R11", f"{b}, k=0 R11", f"{b}/{a}", f"{a}, k=0 R40", f"{b}, k=0 R40", f"{a} +1 curtain R11", f"{b} +1 R11"]
     widths = [max(w, len(h) + 2) for w, h in zip((20, 20, 13, 20, 20, 22, 18), heads)]  # room for long world names
     lines = [f"3D AP@0.5 moderate, {label}, mean [95 % t-interval] over seeds",
@@ -46,7 +47,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--pattern", required=True, help="printout paths, with {seed} and {world}")
     parser.add_argument("--worlds", nargs=2, required=True, help="the reference world, then the one compared with it")
-    parser.add_argument("--subsets", nargs="+", default=list(SUBSETS), choices=SUBSETS)
+    parser.add_argument("--subsets", nargs="+", choices=SUBSETS, help="default: every subset the printouts hold")
     parser.add_argument("--seeds", type=int, nargs="+", default=list(range(5)))
     parser.add_argument("--label", default="the claims study's five main models (dp3_s0..4)")
     args = parser.parse_args()

@@ -142,6 +142,26 @@ def test_loop_calibration_changes_the_planner_map_but_not_the_detections(shipped
     assert bool((runs["fitted"][0].utility > runs["fitted"][0].uncertainty).any())
 
 
+def test_the_probability_utility_gives_the_planner_the_detectors_car_probabilities(shipped_on_smoke):
+    """utility=probability: at every step the planner's map is the mean over the two anchor rotations of
+    sigmoid(logit) of the detector on that step's cloud, on the camera grid (ego y flipped), recomputed here by
+    hand; the entropy map beside it is unchanged, and an unknown utility is refused."""
+    from lc_active.active import ActivePerception
+    from lc_active.data.scene import collate_scenes
+
+    _, datamodule, module = shipped_on_smoke("utility=probability")
+    scenes = collate_scenes([datamodule.scenes.dataset("val")[i] for i in range(2)])
+    steps = datamodule.loop.run(module.detector, scenes.depth, scenes.camera, 2, generator=torch.Generator().manual_seed(0))
+    for step in steps[:-1]:
+        with torch.no_grad():
+            logits = module.detector.eval()(step.points, 2)["cls_logits"]
+        expected = (1.0 / (1.0 + torch.exp(-logits.double()))).mean(1).flip(-2)
+        torch.testing.assert_close(step.utility.double(), expected, atol=1e-5, rtol=0)
+        assert float(step.utility.max()) <= 1.0 and not torch.equal(step.utility, step.uncertainty)
+    with pytest.raises(ValueError, match="utility must be one of"):
+        ActivePerception(None, None, None, utility="probabilities")
+
+
 def test_collected_logits_follow_the_anchor_layout_of_the_labels(shipped_on_smoke):
     """A layout mix-up between ``cls_logits`` (B, R, NY, NX) and ``anchors`` (R, NY, NX, 7) would pair the
     positive labels with background logits: the trained detector must rank its positive anchors above the

@@ -7,7 +7,7 @@ import torch
 
 from lc_active.geometry.frames import ego_to_cam
 from lc_active.models.second import make_anchors
-from lc_active.uncertainty import anchor_map_to_camera_grid, binary_entropy_bits, entropy_map, uncertainty_map
+from lc_active.uncertainty import anchor_map_to_camera_grid, binary_entropy_bits, entropy_map, probability_map, uncertainty_map
 
 
 def test_binary_entropy_values():
@@ -37,6 +37,21 @@ def test_entropy_map_from_logits_mean_and_max():
         entropy_map(logits.detach(), "sum")
     with pytest.raises(ValueError):
         entropy_map(torch.zeros(2, 3, 4))
+
+
+def test_probability_map_from_logits_mean_and_max():
+    logits = torch.zeros(1, 2, 2, 3)  # p = 0.5
+    logits[0, 0, 1, 2] = math.log(3.0)  # p = 0.75 on one rotation, 0.5 on the other
+    logits[0, 1, 0, 0] = -200.0  # p = 0
+    m = probability_map(logits, "mean")
+    assert m.shape == (1, 2, 3)
+    assert float(m[0, 1, 2]) == pytest.approx(0.625, abs=1e-6) and float(m[0, 0, 0]) == pytest.approx(0.25, abs=1e-6)
+    assert float(m[0, 0, 1]) == pytest.approx(0.5, abs=1e-7)
+    mx = probability_map(logits, "max")
+    assert float(mx[0, 1, 2]) == pytest.approx(0.75, abs=1e-6) and float(mx[0, 0, 0]) == pytest.approx(0.5, abs=1e-7)
+    assert not probability_map(logits.requires_grad_()).requires_grad
+    with pytest.raises(ValueError, match="reduce"):
+        probability_map(logits.detach(), "sum")
 
 
 def test_camera_grid_maps_each_cell_to_its_metric_position():

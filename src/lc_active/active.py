@@ -30,12 +30,13 @@ from lc_active.geometry.frames import cam_to_ego
 from lc_active.planning.factory import make_planner
 from lc_active.sensors.curtain import CurtainSimulator
 from lc_active.sensors.noise import CurtainNoise
-from lc_active.uncertainty import uncertainty_map
+from lc_active.uncertainty import anchor_map_to_camera_grid, probability_map, uncertainty_map
 from lc_active.visibility import load_prior_map, sensed_by_curtains, unobserved_share, visibility_utility
 
 __all__ = ["ActivePerception", "Step", "STAGES", "build_loop"]
 
 STAGES = ("lidar", "detector", "uncertainty", "planning", "curtain")
+UTILITIES = ("entropy", "visibility", "probability")
 
 
 @dataclass
@@ -47,8 +48,9 @@ class Step:
         detections: B dicts ``boxes`` (D, 7) ego and ``scores`` (D,) (only when detections are requested).
         uncertainty: (B, nx, nz) entropy map in bits on ``grid`` (None at the last step); with a
             ``calibration`` the entropy of the calibrated probabilities (``lc_active.calibration``).
-        utility: (B, nx, nz) the map the planner was given: ``uncertainty`` itself, or with
-            ``utility="visibility"`` the visibility-aware utility (``lc_active.visibility``).
+        utility: (B, nx, nz) the map the planner was given: ``uncertainty`` itself, with
+            ``utility="visibility"`` the visibility-aware utility (``lc_active.visibility``), with
+            ``utility="probability"`` the car probabilities (``lc_active.uncertainty.probability_map``).
         grid: the map's ``BevGrid`` (camera xz).
         profile: (B, T, 2) the curtain placed from this step's map (None at the last step).
         feasible: (B,) bool, whether that curtain satisfied the device limits.
@@ -77,8 +79,10 @@ class ActivePerception:
             (``Plan.profile``; ``lc_active.planning.graph.Planner``).
         noise: optional curtain-return noise.
         uncertainty_reduce: how entropy is aggregated over anchor rotations, ``"mean"`` (paper) or ``"max"``.
-        utility: what the planner maximises: ``"entropy"`` (the paper) or ``"visibility"`` (entropy, and the
-            prior's entropy in cells no sensor has observed; see ``lc_active.visibility``).
+        utility: what the planner maximises: ``"entropy"`` (the paper), ``"visibility"`` (entropy, and the
+            prior's entropy in cells no sensor has observed; see ``lc_active.visibility``) or ``"probability"``
+            (the detector's car probability itself, ``lc_active.uncertainty.probability_map``: curtains go where
+            cars are likely, sure or not, rather than where the detector is unsure).
         prior_occupancy: p0 of the visibility utility (required with ``utility="visibility"``): a number, or the
             path of a prior map ``p0(cell)`` (``lc_active.visibility.load_prior_map``).
         beam_visibility: what a LiDAR beam observes for the visibility utility: ``"column"`` (every cell it
@@ -114,8 +118,8 @@ class ActivePerception:
     ) -> None:
         if return_feature not in ("intensity", "one"):
             raise ValueError(f"return_feature must be 'intensity' or 'one', got {return_feature!r}")
-        if utility not in ("entropy", "visibility"):
-            raise ValueError(f"utility must be 'entropy' or 'visibility', got {utility!r}")
+        if utility not in UTILITIES:
+            raise ValueError(f"utility must be one of {UTILITIES}, got {utility!r}")
         if utility == "visibility" and prior_occupancy is None:
             raise ValueError("utility='visibility' needs prior_occupancy (the prior chance that a map cell holds an object)")
         if beam_visibility not in ("column", "slab"):
@@ -234,7 +238,9 @@ class ActivePerception:
                         logits = apply_calibration(outputs["cls_logits"], self.calibration)  # the planner's map only
                         step.uncertainty, step.grid = uncertainty_map(logits, detector.anchors, self.uncertainty_reduce)
                         step.utility = step.uncertainty
-                        if self.utility == "visibility":
+                        if self.utility == "probability":
+                            step.utility = anchor_map_to_camera_grid(probability_map(logits, self.uncertainty_reduce), detector.anchors)[0]
+                        elif self.utility == "visibility":
                             unseen = unobserved_share(lidar_points, batch, step.grid, executed, **slab)
                             step.utility = visibility_utility(step.uncertainty, unseen, self.prior_occupancy)
                         if self.curtain_memory and executed:

@@ -6,6 +6,10 @@ cell (``reduce="max"`` is offered as an option). The paper clips ``p`` to ``[1e-
 default ``clip=0`` uses ``0 log 0 = 0`` so that ``H(0) = H(1) = 0`` exactly (pass ``clip=1e-5`` to reproduce
 the paper, which changes values by < 2e-4 bits).
 
+The planner can also be given the detector's probabilities themselves (:func:`probability_map`, the expected
+number of cars a cell holds) instead of their entropy: entropy is high where the detector is unsure and low on
+cars it is sure of, probability is high on every car it has evidence of.
+
 Node utilities on the constraint graph are computed elsewhere (planning); this module stops at the map.
 """
 
@@ -17,7 +21,7 @@ import torch
 
 from .geometry.bev import BevGrid
 
-__all__ = ["binary_entropy_bits", "entropy_map", "anchor_map_to_camera_grid", "uncertainty_map"]
+__all__ = ["binary_entropy_bits", "entropy_map", "probability_map", "anchor_map_to_camera_grid", "uncertainty_map"]
 
 _LN2 = math.log(2.0)
 
@@ -45,12 +49,23 @@ def entropy_map(cls_logits: torch.Tensor, reduce: str = "mean", clip: float = 0.
     """
     if cls_logits.dim() != 4:
         raise ValueError(f"cls_logits must be (B, R, NY, NX); got {tuple(cls_logits.shape)}")
-    h = binary_entropy_bits(torch.sigmoid(cls_logits.detach().float()), clip)
+    return _reduce_rotations(binary_entropy_bits(torch.sigmoid(cls_logits.detach().float()), clip), reduce)
+
+
+def _reduce_rotations(values: torch.Tensor, reduce: str) -> torch.Tensor:
     if reduce == "mean":
-        return h.mean(dim=1)
+        return values.mean(dim=1)
     if reduce == "max":
-        return h.amax(dim=1)
+        return values.amax(dim=1)
     raise ValueError(f"reduce must be 'mean' or 'max', got {reduce!r}")
+
+
+def probability_map(cls_logits: torch.Tensor, reduce: str = "mean") -> torch.Tensor:
+    """Per-cell car probability on the anchor grid: ``sigmoid(logit)`` (B, R, NY, NX) -> (B, NY, NX) in [0, 1],
+    ``"mean"`` or ``"max"`` over the R anchor rotations (as :func:`entropy_map`; not tracked by autograd)."""
+    if cls_logits.dim() != 4:
+        raise ValueError(f"cls_logits must be (B, R, NY, NX); got {tuple(cls_logits.shape)}")
+    return _reduce_rotations(torch.sigmoid(cls_logits.detach().float()), reduce)
 
 
 def anchor_map_to_camera_grid(values: torch.Tensor, anchors: torch.Tensor) -> tuple[torch.Tensor, BevGrid]:

@@ -66,8 +66,32 @@ def test_car_subsets_split_by_sight_distance_and_heading():
     boxes = torch.cat([xy, torch.full((6, 4), 1.0), torch.deg2rad(deg)[:, None]], dim=1)
     seen = torch.tensor([True, False, True, True, False, False])
     s = D.car_subsets(boxes, seen, near_m=30.0, aligned_deg=22.5)
-    assert list(s) == list(D.SUBSETS)
+    assert list(s) == list(D.SUBSETS) and bool(s["all"].all())
     assert s["seen"].tolist() == seen.tolist() and s["missed"].tolist() == (~seen).tolist()
     assert s["near"].tolist() == [True, True, False, True, False, True]
     assert s["aligned"].tolist() == [True, True, False, False, True, True]  # 170 and -160 deg: 10 and 20 from reverse
     assert s["oblique"].tolist() == [False, False, True, True, False, False]
+
+
+def test_a_ground_truth_planner_can_be_shown_only_the_cars_the_single_beam_saw():
+    """--oracle-cars: the cars with a first-look point in their box (grown by 0.3 m) stay cars for the planner, the
+    other cars become DontCare (not targets, not neutral), other classes are kept, and the true scenes are untouched."""
+    from lc_active.data.scene import Scene, collate_scenes
+    from lc_active.geometry.camera import PinholeCamera
+    from lc_active.planning.oracle import OraclePlanner
+
+    boxes = torch.tensor([[10.0, 0.0, -0.8, 4.0, 1.8, 1.5, 0.0], [20.0, 5.0, -0.8, 4.0, 1.8, 1.5, 0.0],
+                          [30.0, -5.0, -0.8, 4.0, 1.8, 1.5, 0.0], [40.0, 0.0, -0.8, 4.0, 1.8, 1.5, 0.0]])
+    names = ["Car", "Car", "Car", "Van"]
+    scene = Scene(depth=torch.full((4, 6), 50.0), camera=PinholeCamera(6, 4, 3.0, 3.0, 3.0, 2.0), boxes=boxes, names=names,
+                  bbox2d=torch.zeros(4, 4), truncated=torch.zeros(4), occluded=torch.zeros(4, dtype=torch.long),
+                  alpha=torch.zeros(4), frame_id="f")
+    scenes = collate_scenes([scene])
+    # one point on car 0, one 0.2 m beside car 2's side (inside the 0.3 m margin), one on nothing
+    points = torch.tensor([[0, 10.5, 0.2, -0.8, 1.0], [0, 30.0, -5.0 + 0.9 + 0.2, -0.8, 1.0], [0, 60.0, 0.0, -0.8, 1.0]])
+    seen = D.seen_by(points, scenes)
+    assert seen[0].tolist() == [True, False, True, False]
+    shown = D.keep_cars(scenes, seen)
+    assert shown.names[0] == ["Car", "DontCare", "Car", "Van"] and scenes.names[0] == names
+    assert torch.equal(OraclePlanner.gt_boxes(shown, 0, ("Car",)), boxes[[0, 2]].double())
+    assert D.keep_cars(scenes, [~k for k in seen]).names[0] == ["DontCare", "Car", "DontCare", "Van"]

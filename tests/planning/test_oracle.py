@@ -123,3 +123,30 @@ def test_oracle_fraction_mixes_gt_curtains_with_the_dp_on_the_uncertainty_map():
     assert all(a or b for a, b in zip(from_gt, from_dp)) and any(from_gt) and any(from_dp)
     with pytest.raises(ValueError, match="oracle_fraction"):
         OraclePlanner(DEVICE, oracle_fraction=1.5)
+
+
+def test_a_fallback_planner_places_the_curtains_not_drawn_from_ground_truth():
+    """With a fallback (a baseline trained on the schedule towards its own curtains), the samples not drawn from ground
+    truth get exactly the fallback's curtain, the others the oracle's; an oracle as fallback is refused."""
+    from functools import partial
+
+    from lc_active.geometry.bev import BevGrid
+    from lc_active.planning.baselines import FixedDepthPlanner
+
+    batch = collate_scenes([street_scene()] * 8)
+    grid = BevGrid(x0=-20.0, z0=0.0, dx=0.5, dz=0.5, nx=80, nz=100)
+    maps = torch.rand(8, 80, 100, generator=torch.Generator().manual_seed(0))
+    fixed = FixedDepthPlanner(DEVICE, 15.0).plan(maps, grid).profile
+    gt = OraclePlanner(DEVICE).plan(maps, grid, scenes=batch).profile
+    fallback = partial(FixedDepthPlanner, depth_m=15.0)
+    same = lambda a, b: torch.equal(torch.nan_to_num(a, nan=-1.0), torch.nan_to_num(b, nan=-1.0))  # noqa: E731  dark rays are NaN
+    none = OraclePlanner(DEVICE, oracle_fraction=0.0, fallback=fallback).plan(maps, grid, scenes=batch)
+    assert same(none.profile, fixed) and not same(gt, fixed)
+    mixed = OraclePlanner(DEVICE, oracle_fraction=0.5, fallback=fallback).plan(
+        maps, grid, generator=torch.Generator().manual_seed(3), scenes=batch)
+    from_gt = [same(mixed.profile[b], gt[b]) for b in range(8)]
+    from_fixed = [same(mixed.profile[b], fixed[b]) for b in range(8)]
+    assert all(a != b for a, b in zip(from_gt, from_fixed)) and any(from_gt) and any(from_fixed)
+    assert mixed.node_indices is None and bool(mixed.feasible.all())
+    with pytest.raises(ValueError, match="fallback"):
+        OraclePlanner(DEVICE, fallback=OraclePlanner)

@@ -24,8 +24,9 @@ ties).
 **Training mixture.** A detector trained only on oracle curtains can learn a shortcut: its training curtains
 return almost only on cars, so "curtain returns here" alone says "car". With ``oracle_fraction < 1`` each
 sample's curtain is placed from ground truth with that probability and otherwise by the same DP on the
-detector's uncertainty map (the paper's curtain), so returns on walls, medians and the ground are seen in
-training too. The scores are computed on the node graph itself, so the oracle is bounded only by the graph (node
+detector's uncertainty map (the paper's curtain), or by the ``fallback`` planner when one is given (a baseline
+trained on the same mixture or schedule towards its own curtains), so returns on walls, medians and the ground
+are seen in training too. The scores are computed on the node graph itself, so the oracle is bounded only by the graph (node
 spacing along the ray versus the width of the return band), the galvo limits and occlusion: what no
 placement on this device could do better. Every other planner is reported against it.
 """
@@ -76,6 +77,8 @@ class OraclePlanner(DPPlanner):
         margin_m: box enlargement when testing depth points against GT boxes (m).
         oracle_fraction: probability that a sample's curtain is placed from ground truth; otherwise the DP
             on the uncertainty map places it (1 = always the oracle; see "Training mixture").
+        fallback: the planner of the curtains not placed from ground truth, built with ``device`` (a planner
+            class or partial, as Hydra instantiates ``+planner@planner.fallback=random``); ``None``: the DP.
         **kwargs: the graph and DP arguments of ``GraphPlanner`` (nodes, ranges, tolerance).
 
     ``plan`` ignores the uncertainty map (it only fixes the batch size and dtype) and needs ``scenes``.
@@ -90,12 +93,17 @@ class OraclePlanner(DPPlanner):
         max_height_m: float = 2.0,
         margin_m: float = 0.1,
         oracle_fraction: float = 1.0,
+        fallback=None,
         **kwargs,
     ):
         super().__init__(device, **kwargs)
         if not 0.0 <= oracle_fraction <= 1.0:
             raise ValueError(f"oracle_fraction must be in [0, 1], got {oracle_fraction}")
         self.oracle_fraction = float(oracle_fraction)
+        self.fallback = fallback(device=device) if fallback is not None else None
+        if isinstance(self.fallback, OraclePlanner):
+            raise ValueError("the fallback of a ground-truth planner must place curtains without ground truth "
+                             f"(a DP or a baseline), got {type(self.fallback).__name__}")
         self.classes = tuple(classes)
         self.margin_m = float(margin_m)
         self.simulator = CurtainSimulator(device, intensity_threshold, max_height_m, hit_model=hit_model)
@@ -205,13 +213,27 @@ class OraclePlanner(DPPlanner):
         if self.oracle_fraction < 1.0:
             where = generator.device if generator is not None else utilities_map.device
             from_gt = torch.rand(len(scenes), generator=generator, device=where).to(utilities_map.device) < self.oracle_fraction
-            if not bool(from_gt.any()):  # every curtain by the DP: the ground-truth utilities are not needed
-                return self.plan_utilities(self.utilities(utilities_map, grid).to(torch.float64), generator)
+            if not bool(from_gt.any()):  # every curtain without ground truth: its utilities are not needed
+                return self._plan_without_gt(utilities_map, grid, generator, scenes, cloud, detections)
         utilities = self.target_utilities(scenes, cloud, detections, utilities_map, grid).to(utilities_map.device)
-        if from_gt is not None and not bool(from_gt.all()):
-            entropy = self.utilities(utilities_map, grid).to(utilities.dtype)  # the paper's DP utilities
-            utilities = torch.where(from_gt.view(-1, 1, 1), utilities, entropy)
-        return self.plan_utilities(utilities, generator)
+        if from_gt is None or bool(from_gt.all()):
+            return self.plan_utilities(utilities, generator)
+        if self.fallback is None:  # one DP over the batch: ground-truth rows, and the paper's entropy rows
+            entropy = self.utilities(utilities_map, grid).to(utilities.dtype)
+            return self.plan_utilities(torch.where(from_gt.view(-1, 1, 1), utilities, entropy), generator)
+        gt, other = self.plan_utilities(utilities, generator), self._plan_without_gt(utilities_map, grid, generator, scenes, cloud, detections)
+        pick = from_gt.to(gt.profile.device)
+        nodes = None if gt.node_indices is None or other.node_indices is None else \
+            torch.where(pick.view(-1, 1), gt.node_indices, other.node_indices.to(gt.node_indices.device))
+        return Plan(nodes, torch.where(pick.view(-1, 1, 1), gt.profile, other.profile.to(gt.profile)),
+                    torch.where(pick, gt.objective.to(torch.float64), other.objective.to(gt.profile.device, torch.float64)),
+                    torch.where(pick, gt.feasible, other.feasible.to(pick.device)))
+
+    def _plan_without_gt(self, utilities_map, grid, generator, scenes, cloud, detections) -> Plan:
+        """The curtains of the samples not drawn from ground truth: the fallback planner's, or the DP's on the map."""
+        if self.fallback is not None:
+            return self.fallback.plan(utilities_map, grid, generator=generator, scenes=scenes, cloud=cloud, detections=detections)
+        return self.plan_utilities(self.utilities(utilities_map, grid).to(torch.float64), generator)
 
 
 def detection_errors(
