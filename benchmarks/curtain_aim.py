@@ -2,7 +2,9 @@
 crosses the car's bird's-eye footprint, whether it returns from the car, and how far behind the visible surface it lies.
 
     python benchmarks/curtain_aim.py --ckpt results/streets/runs/schedule_vkitti/checkpoints/last.ckpt --frames 200 \
-        --planners dp oracle [OVERRIDE ...]
+        [OVERRIDE ...] --planners dp oracle
+
+(Hydra overrides, e.g. ``utility=probability``, go before ``--planners``, which takes every word after it.)
 
 A curtain returns from a surface only inside its return band (planar depth within a few centimetres at 10 m, 0.26 m
 at 20 m, 0.58 m at 30 m for the original's hit rule), and a camera ray through a car sees the car's near surface:

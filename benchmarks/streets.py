@@ -330,6 +330,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                                                         "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0",
                                                         f"+planner@planner.fallback={baseline}", f"seed={seed}",
                                                         "eval_curtains=3"], None)]
+            # a pilot (one seed): the schedule with three times the steps (long_vkitti, the paper's training, gained +8.2
+            # from one curtain at 4500 steps)
+            jobs += [("schedule_long_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
+                                                                  "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0",
+                                                                  "trainer.max_steps=4500", "eval_curtains=3"], None)]
             # issue 21, one change against the main job: box residuals and direction trained only on the positives of
             # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without
             # one, results/streets.md section 9), five seeds, on the held-out and the unseen world (against dp3_s<seed>)
