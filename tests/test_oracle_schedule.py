@@ -2,6 +2,7 @@
 in a real Lightning fit, where every curtain of a step is planned with that step's share."""
 
 import pytest
+import torch
 
 from lc_active.callbacks.oracle_schedule import OracleFractionSchedule
 from lc_active.train import build
@@ -70,3 +71,28 @@ def test_without_a_final_share_the_planners_share_stays(compose, smoke_data, tmp
 def test_a_schedule_with_a_planner_that_places_no_ground_truth_curtain_says_what_to_use(compose, smoke_data, tmp_path):
     with pytest.raises(ValueError, match="planner=oracle"):
         fit_recording_shares(compose, smoke_data, tmp_path, "planner=dp", "oracle_final_fraction=0.0")
+
+
+def test_a_baseline_on_the_schedule_is_tested_with_its_own_curtains(compose, smoke_data, tmp_path):
+    """+planner@planner.fallback=fixed_15: after the schedule every test curtain is the fallback's (frontoparallel at a
+    planar depth of 15 m), and the sweep's title says which planner placed them."""
+    schedule = ["planner=oracle", "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0", "+planner@planner.fallback=fixed_15"]
+    fit_recording_shares(compose, smoke_data, tmp_path / "fit", *schedule)
+    cfg = compose(["+experiment=smoke", f"data.train_dataset.root={smoke_data}", "threads=1", *schedule, "callbacks=default",
+                   f"ckpt_path={tmp_path / 'fit' / 'checkpoints' / 'last.ckpt'}", "eval_curtains=1",
+                   "trainer.enable_progress_bar=false"], tmp_path / "eval", config_name="evaluate")
+    datamodule, module, trainer = build(cfg)
+    planner, depths = datamodule.loop.planner, []
+    plan = planner.plan
+
+    def recording_plan(*args, **kwargs):
+        out = plan(*args, **kwargs)
+        depths.append(out.profile[..., 1])
+        return out
+
+    planner.plan = recording_plan
+    trainer.test(module, datamodule=datamodule, ckpt_path=cfg.ckpt_path)
+    z = torch.cat([d.flatten() for d in depths])
+    assert depths and bool((z[~z.isnan()] == 15.0).all())
+    title = (tmp_path / "eval" / "sweep_test.md").read_text().splitlines()[0]
+    assert "planner oracle (ground-truth share 0.00, the rest by FixedDepthPlanner)" in title, title

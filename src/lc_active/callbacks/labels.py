@@ -92,6 +92,17 @@ def weights_label(trainer) -> str:
     return f"checkpoint {run_name(trainer.default_root_dir)} step {trainer.global_step}"
 
 
+def planner_label(name: str, planner) -> str:
+    """``name`` (the planner's config name), and for a ground-truth planner that mixes (``oracle_fraction < 1``, e.g.
+    at the end of a schedule) its share and what places the other curtains, e.g. ``oracle (ground-truth share 0.00,
+    the rest by RandomFrontoparallelPlanner)``."""
+    share = getattr(planner, "oracle_fraction", None)
+    if share is None or share >= 1.0:
+        return name
+    rest = type(planner.fallback).__name__ if getattr(planner, "fallback", None) is not None else "the DP on the map"
+    return f"{name} (ground-truth share {share:.2f}, the rest by {rest})"
+
+
 def run_title(trainer, planner: str | None = None, noise=None) -> str:
     """One line for a title: weights (run and step), planner and noise, e.g.
     ``checkpoint dp3_s0 step 1500, planner dp, noise none``."""

@@ -34,7 +34,7 @@ import lightning as L
 import torch
 import torch.distributed as dist
 
-from lc_active.callbacks.labels import run_title
+from lc_active.callbacks.labels import planner_label, run_title
 from lc_active.evaluation.kitti import counted_gt, evaluate, kitti_records
 from lc_active.evaluation.kitti_labels import write_label_folder
 from lc_active.sensors.noise import CurtainNoise
@@ -173,7 +173,7 @@ class CurtainSweep(L.Callback):
             for k, res in enumerate(per_step):
                 writer.writerow([k, *(f"{res[key]:.4f}" for key in keys)])
         what = f"{self.name} ({stage}, {num_frames} frames{', INTERRUPTED: only the frames finished' if partial else ''})"
-        label = run_title(trainer, self.planner, self.noise)
+        label = run_title(trainer, planner_label(self.planner, trainer.datamodule.loop.planner) if self.planner else None, self.noise)
         table = sweep_table(per_step, title=f"{what}: {label}")
         if counts:
             table += "\n\ncounted GT (2D heights at native resolution): " + ", ".join(f"{k} {v}" for k, v in counts.items())
