@@ -2,7 +2,8 @@
 # "DP beats every baseline" on the schedule from ground-truth training curtains (issue 23): the DP-trained schedule
 # models (results/streets/runs/schedule_vkitti[_s<seed>], 5 seeds) against each baseline trained on the same schedule
 # towards its own curtains and tested with them (schedule_<baseline>_vkitti[_s<seed>], the seeds done), after 0 / 1 / 3
-# curtains, 3D AP@0.5 moderate, mean [95 % t-interval], Welch's interval of the difference (compare.txt).
+# curtains, 3D AP@0.5 moderate, mean [95 % t-interval], Welch's interval of the difference; and the gain of one curtain
+# over none within each model, DP's against the baseline's (Welch; the models' own spread cancels) (compare.txt).
 cd "$(dirname "$0")/../../.." && here=results/findability_slab/schedule_baselines
 python - > $here/compare.txt <<'PY'
 import sys
@@ -30,5 +31,8 @@ for metric in ("R11", "R40"):
             diff = welch(a_k, b_k) if len(b_k) > 1 else f"{sum(a_k) / len(a_k) - b_k[0]:+.1f} (one seed)"
             cells.append(f"k={k}: {t_interval(b_k)}, DP - it {diff}")
         print(f"{'':4}{baseline} ({len(b)} seeds): " + ";  ".join(cells))
+        gain = lambda runs: [r[1][key] - r[0][key] for r in runs]  # noqa: E731  one curtain over none, each model
+        print(f"{'':8}gain of one curtain over none (paired within each model): DP {t_interval(gain(dp))}, {baseline} "
+              f"{t_interval(gain(b))}, DP's - {baseline}'s {welch(gain(dp), gain(b)) if len(b) > 1 else 'n/a'}")
 PY
 cat $here/compare.txt
