@@ -37,6 +37,15 @@ def binary_entropy_bits(p: torch.Tensor, clip: float = 0.0) -> torch.Tensor:
     return -(torch.xlogy(p, p) + torch.xlogy(q, q)) / _LN2
 
 
+def _reduce_rotations(values: torch.Tensor, reduce: str) -> torch.Tensor:
+    """(B, R, NY, NX) -> (B, NY, NX): mean or max over the R anchor rotations."""
+    if reduce == "mean":
+        return values.mean(dim=1)
+    if reduce == "max":
+        return values.amax(dim=1)
+    raise ValueError(f"reduce must be 'mean' or 'max', got {reduce!r}")
+
+
 def entropy_map(cls_logits: torch.Tensor, reduce: str = "mean", clip: float = 0.0) -> torch.Tensor:
     """Per-cell uncertainty on the anchor grid.
 
@@ -50,14 +59,6 @@ def entropy_map(cls_logits: torch.Tensor, reduce: str = "mean", clip: float = 0.
     if cls_logits.dim() != 4:
         raise ValueError(f"cls_logits must be (B, R, NY, NX); got {tuple(cls_logits.shape)}")
     return _reduce_rotations(binary_entropy_bits(torch.sigmoid(cls_logits.detach().float()), clip), reduce)
-
-
-def _reduce_rotations(values: torch.Tensor, reduce: str) -> torch.Tensor:
-    if reduce == "mean":
-        return values.mean(dim=1)
-    if reduce == "max":
-        return values.amax(dim=1)
-    raise ValueError(f"reduce must be 'mean' or 'max', got {reduce!r}")
 
 
 def probability_map(cls_logits: torch.Tensor, reduce: str = "mean") -> torch.Tensor:
