@@ -330,6 +330,9 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                                                         "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0",
                                                         f"+planner@planner.fallback={baseline}", f"seed={seed}",
                                                         "eval_curtains=3"], None)]
+                    if baseline == "random":  # the same models with DP curtains: the planner, or the training?
+                        jobs += [(f"dp_{name}", "lc_active.evaluate",
+                                  ["+experiment=synthetic_3curtains", r, *_tested(_last(name))], name)]
             # a pilot (one seed): the schedule with three times the steps (long_vkitti, the paper's training, gained +8.2
             # from one curtain at 4500 steps)
             jobs += [("schedule_long_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
