@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- planner=oracle
+- planner.oracle_fraction=1.0
+- oracle_final_fraction=0.0
+- trainer.max_steps=4500
+- eval_curtains=3
