@@ -317,9 +317,7 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          # and ground-truth curtains (every car worth 1)
                          (f"oracle_schedule_vkitti_s{seed}", "lc_active.evaluate", [*test, "planner=oracle"], name),
                          # the planner's map: the car probabilities instead of their entropy (curtains to likely cars)
-                         (f"probability_{name}", "lc_active.evaluate", [*test, "utility=probability"], name),
-                         (f"unseen_probability_{name}", "lc_active.evaluate",
-                          ["+experiment=synthetic_unseen_world", *test[1:], "utility=probability"], name)]
+                         (f"probability_{name}", "lc_active.evaluate", [*test, "utility=probability"], name)]
             # issue 23, "DP beats every baseline" on the schedule: the three baselines strongest after one curtain in the
             # claims study v3, each trained on the same schedule towards its own curtains (+planner@planner.fallback)
             # and tested with them, three seeds, against schedule_vkitti[_s<seed>] (DP)
