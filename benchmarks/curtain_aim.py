@@ -39,10 +39,8 @@ from common import add_trained_loop_arguments, compose_config, trained_loop  # n
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
-from lc_active.geometry.frames import cam_to_ego  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
-from lc_active.planning.oracle import box_owner  # noqa: E402
-from lc_active.sensors.curtain import validate_depth  # noqa: E402
+from lc_active.planning.oracle import surface_pixels  # noqa: E402
 
 
 def in_footprint(xy: torch.Tensor, boxes: torch.Tensor) -> torch.Tensor:
@@ -55,16 +53,13 @@ def in_footprint(xy: torch.Tensor, boxes: torch.Tensor) -> torch.Tensor:
 
 def visible_surface_depth(depth: torch.Tensor, camera, simulator, boxes: torch.Tensor, margin_m: float = 0.1) -> torch.Tensor:
     """(W, M) planar depth (m) of the nearest pixel of each column inside each ego box (grown by ``margin_m``) within
-    the curtain's vertical extent at that pixel's depth; +inf where the column shows none of the box. ``depth`` (H, W)."""
-    depth = validate_depth(depth.unsqueeze(0), camera)[0].double()
-    rays = camera.pixel_rays(device=depth.device, dtype=torch.float64)
-    top, bottom = simulator.slope_bounds(depth, height_limit=True)
-    v, u = (torch.isfinite(depth) & (rays[..., 1] >= top) & (rays[..., 1] <= bottom)).nonzero(as_tuple=True)
-    owner = box_owner(cam_to_ego(rays[v, u] * depth[v, u].unsqueeze(1)), boxes.double(), margin_m)
-    out = torch.full((depth.shape[1] * max(boxes.shape[0], 1),), float("inf"), dtype=torch.float64)
-    on = owner >= 0
-    out.scatter_reduce_(0, u[on] * max(boxes.shape[0], 1) + owner[on], depth[v[on], u[on]], reduce="amin")
-    return out.view(depth.shape[1], -1)[:, : boxes.shape[0]]
+    the curtain's vertical extent at that pixel's depth (the oracle's surface pixels); +inf where the column shows none
+    of the box. ``depth`` (H, W)."""
+    _, u, owner, d = surface_pixels(depth.unsqueeze(0), camera, simulator, [boxes.double()], margin_m)
+    m = max(boxes.shape[0], 1)
+    out = torch.full((depth.shape[1] * m,), float("inf"), dtype=torch.float64, device=d.device)
+    out.scatter_reduce_(0, u * m + owner, d, reduce="amin")
+    return out.view(depth.shape[1], m)[:, : boxes.shape[0]]
 
 
 def main() -> None:
@@ -100,14 +95,15 @@ def main() -> None:
                 profile = steps[0].profile[b].double()  # (T, 2) camera x, z
                 cross = in_footprint(torch.stack((profile[:, 1], -profile[:, 0]), 1), boxes)  # (T, M)
                 lidar, fused = first[first[:, 0] == b, 1:4], last[last[:, 0] == b, 1:4]
-                got = points_in_boxes(fused, boxes, 0.3).sum(0) > points_in_boxes(lidar, boxes, 0.3).sum(0)
+                in_lidar = points_in_boxes(lidar, boxes, 0.3).sum(0)  # (M,) first-look points per car (box grown by 0.3 m)
+                got = points_in_boxes(fused, boxes, 0.3).sum(0) > in_lidar
                 surface = visible_surface_depth(scenes.depth[b], scenes.camera, loop.simulator, boxes)  # (T, M)
                 behind = torch.where(cross & torch.isfinite(surface), profile[:, 1:2] - surface, float("inf")).amin(0)
                 if index == 0:  # the first look's map is the same for every planner
                     u = dp.utilities(steps[0].utility[b : b + 1], steps[0].grid)[0].double()  # (T, N), -inf outside the FOV
                     inside = in_footprint(torch.stack((nodes[..., 1], -nodes[..., 0]), -1).reshape(-1, 2), boxes)
                     inside = inside.view(*u.shape, -1) & torch.isfinite(u).unsqueeze(-1)  # (T, N, M)
-                    seen = points_in_boxes(lidar, boxes, 0.3).any(0)
+                    seen = in_lidar > 0
                     for m in range(boxes.shape[0]):
                         rays = inside[..., m].any(1)
                         if not bool(rays.any()):

@@ -303,11 +303,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # issue 23, item 1: a schedule from ground-truth to DP training curtains (lc_active/callbacks/oracle_schedule.py:
             # the ground-truth share falls linearly from 1 at the first step to 0 at the last), five seeds, tested like the
             # constant mixture above (mixfrozen_vkitti: the same number of ground-truth curtains, in another order)
+            schedule = ["+experiment=synthetic_3curtains", r, "planner=oracle", "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0"]
             for seed in range(5):
                 name = "schedule_vkitti" + (f"_s{seed}" if seed else "")
                 test = ["+experiment=synthetic_3curtains", r, *_tested(_last(name))]
-                jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle", "planner.oracle_fraction=1.0",
-                                                    "oracle_final_fraction=0.0", f"seed={seed}", "eval_curtains=3"], None),
+                jobs += [(name, "lc_active.train", [*schedule, f"seed={seed}", "eval_curtains=3"], None),
                          (f"dp_{name}", "lc_active.evaluate", test, name),
                          (f"memory_{name}", "lc_active.evaluate", [*test, "curtain_memory=true"], name),
                          (f"unseen_memory_{name}", "lc_active.evaluate",
@@ -324,18 +324,14 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             for baseline in ("random", "fixed_30", "frontoparallel_uncertainty"):
                 for seed in range(3):
                     name = f"schedule_{baseline}_vkitti" + (f"_s{seed}" if seed else "")
-                    jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
-                                                        "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0",
-                                                        f"+planner@planner.fallback={baseline}", f"seed={seed}",
+                    jobs += [(name, "lc_active.train", [*schedule, f"+planner@planner.fallback={baseline}", f"seed={seed}",
                                                         "eval_curtains=3"], None)]
                     if baseline == "random":  # the same models with DP curtains: the planner, or the training?
                         jobs += [(f"dp_{name}", "lc_active.evaluate",
                                   ["+experiment=synthetic_3curtains", r, *_tested(_last(name))], name)]
             # a pilot (one seed): the schedule with three times the steps (long_vkitti, the paper's training, gained +8.2
             # from one curtain at 4500 steps)
-            jobs += [("schedule_long_vkitti", "lc_active.train", ["+experiment=synthetic_3curtains", r, "planner=oracle",
-                                                                  "planner.oracle_fraction=1.0", "oracle_final_fraction=0.0",
-                                                                  "trainer.max_steps=4500", "eval_curtains=3"], None)]
+            jobs += [("schedule_long_vkitti", "lc_active.train", [*schedule, "trainer.max_steps=4500", "eval_curtains=3"], None)]
             # issue 21, one change against the main job: box residuals and direction trained only on the positives of
             # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without
             # one, results/streets.md section 9), five seeds, on the held-out and the unseen world (against dp3_s<seed>)

@@ -46,7 +46,7 @@ from lc_active.planning.graph import Plan
 from lc_active.sensors.curtain import CurtainSimulator, validate_depth
 from lc_active.sensors.device import LightCurtainDevice
 
-__all__ = ["OraclePlanner", "ErrorOraclePlanner", "detection_errors", "box_owner"]
+__all__ = ["OraclePlanner", "ErrorOraclePlanner", "detection_errors", "box_owner", "surface_pixels"]
 
 MATCH_METRICS = ("3d", "bev")
 WEIGHTINGS = ("hard", "soft")
@@ -64,6 +64,28 @@ def box_owner(points: torch.Tensor, boxes: torch.Tensor, margin_m: float = 0.0) 
     inside = points_in_boxes(points, boxes, margin_m)
     first = torch.where(inside, torch.arange(boxes.shape[0], device=points.device), boxes.shape[0]).amin(1)
     return torch.where(first < boxes.shape[0], first, -1)
+
+
+def surface_pixels(depth: torch.Tensor, camera, simulator: CurtainSimulator, targets: Sequence[torch.Tensor], margin_m: float
+                   ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+    """The depth-map pixels on the visible surfaces of target boxes: ``(sample, column, owner, depth)``, each (P,).
+
+    ``depth`` (B, H, W) planar metres seen by ``camera``; ``targets``: B tensors (M_b, 7) ego boxes. A pixel counts when
+    its depth is finite, its row lies within the curtain's vertical extent and height limit at its own depth
+    (``simulator.slope_bounds``) and its point lies in a box grown by ``margin_m`` (the first such box owns it).
+    """
+    depth = validate_depth(depth, camera).double()  # +inf where there is no surface
+    dev = depth.device
+    rays = camera.pixel_rays(device=dev, dtype=torch.float64)  # (H, W, 3) with z = 1
+    top, bottom = simulator.slope_bounds(depth, height_limit=True)
+    b_idx, v_idx, u_idx = (torch.isfinite(depth) & (rays[..., 1] >= top) & (rays[..., 1] <= bottom)).nonzero(as_tuple=True)
+    owner = torch.full((b_idx.numel(),), -1, dtype=torch.long, device=dev)
+    for b in range(depth.shape[0]):  # a loop over the samples of a batch; everything inside is vectorised
+        mine = (b_idx == b).nonzero(as_tuple=True)[0]
+        points = rays[v_idx[mine], u_idx[mine]] * depth[b, v_idx[mine], u_idx[mine]].unsqueeze(1)
+        owner[mine] = box_owner(cam_to_ego(points), targets[b].to(dev, torch.float64), margin_m)
+    on = owner >= 0
+    return b_idx[on], u_idx[on], owner[on], depth[b_idx[on], v_idx[on], u_idx[on]]
 
 
 class OraclePlanner(DPPlanner):
@@ -155,24 +177,12 @@ class OraclePlanner(DPPlanner):
         judged against the curtain's vertical extent and height limit at the pixel's own depth (the simulator
         uses the curtain's, which differs by less than the return band).
         """
-        camera = scenes.camera
-        depth = validate_depth(scenes.depth, camera).double()  # +inf where there is no surface
-        B, H, W = depth.shape
-        dev = depth.device
+        B, _, W = scenes.depth.shape
+        dev = scenes.depth.device
         graph = self.graph(dev)
         if graph.num_rays != W:
             raise ValueError(f"the oracle needs one camera ray per image column: {graph.num_rays} rays, {W} columns")
-        rays = camera.pixel_rays(device=dev, dtype=torch.float64)  # (H, W, 3) with z = 1
-        cam = rays.unsqueeze(0) * depth.unsqueeze(-1)  # (B, H, W, 3)
-        top, bottom = self.simulator.slope_bounds(depth, height_limit=True)
-        candidate = torch.isfinite(depth) & (rays[..., 1] >= top) & (rays[..., 1] <= bottom)
-        b_idx, v_idx, u_idx = candidate.nonzero(as_tuple=True)
-        owner = torch.full((b_idx.numel(),), -1, dtype=torch.long, device=dev)
-        for b in range(B):  # a loop over the samples of a batch; everything inside is vectorised
-            mine = (b_idx == b).nonzero(as_tuple=True)[0]
-            owner[mine] = box_owner(cam_to_ego(cam[b, v_idx[mine], u_idx[mine]]), targets[b].to(dev, torch.float64), self.margin_m)
-        on = owner >= 0
-        b_idx, u_idx, owner, d = b_idx[on], u_idx[on], owner[on], depth[b_idx[on], v_idx[on], u_idx[on]]
+        b_idx, u_idx, owner, d = surface_pixels(scenes.depth, scenes.camera, self.simulator, targets, self.margin_m)
         M = int(owner.max()) + 1 if owner.numel() else 1
         N = graph.num_nodes
         lo, hi = self._node_bands(dev)  # (W, N)
