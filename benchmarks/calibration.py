@@ -17,14 +17,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 import torch
 from hydra.utils import instantiate
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from conftest import compose_config  # noqa: E402
+from lc_active.compose import compose_config  # noqa: E402
 
 from lc_active.calibration import bce, collect_anchor_logits, fit_platt, reliability  # noqa: E402
 from lc_active.pretrained import resolve_checkpoint  # noqa: E402

@@ -5,13 +5,11 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
 
 from hydra.utils import instantiate
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from conftest import compose_config  # noqa: E402
+from lc_active.compose import compose_config  # noqa: E402
 
 
 def config_and_split(overrides: list[str], split: str, scratch: str):

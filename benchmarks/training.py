@@ -22,8 +22,7 @@ from pathlib import Path
 import torch
 from hydra.utils import instantiate
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from conftest import compose_config  # noqa: E402
+from lc_active.compose import compose_config  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.lit_module import training_targets  # noqa: E402

@@ -1,8 +1,9 @@
 import os
-from pathlib import Path
 
 import pytest
 import torch
+
+from lc_active.compose import compose_config
 
 os.environ.setdefault("WANDB_MODE", "disabled")
 
@@ -15,23 +16,6 @@ def _one_torch_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(before)
-
-
-def compose_config(overrides: list[str], output_dir: Path, config_name: str = "train"):
-    """Compose the real ``conf/{config_name}.yaml`` (as the entry points do), Hydra's run dir = ``output_dir``."""
-    from hydra import compose, initialize_config_dir
-    from hydra.core.hydra_config import HydraConfig
-    from omegaconf import open_dict
-
-    from lc_active.train import CONFIG_DIR
-
-    with initialize_config_dir(config_dir=CONFIG_DIR, version_base="1.3"):
-        cfg = compose(config_name=config_name, overrides=overrides, return_hydra_config=True)
-        cfg.hydra.runtime.output_dir = str(output_dir)
-        HydraConfig.instance().set_config(cfg)
-        with open_dict(cfg):
-            del cfg["hydra"]
-    return cfg
 
 
 @pytest.fixture
