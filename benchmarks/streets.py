@@ -318,10 +318,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          (f"oracle_schedule_vkitti_s{seed}", "lc_active.evaluate", [*test, "planner=oracle"], name),
                          # the planner's map: the car probabilities instead of their entropy (curtains to likely cars)
                          (f"probability_{name}", "lc_active.evaluate", [*test, "utility=probability"], name)]
-            # issue 23, "DP beats every baseline" on the schedule: the three baselines strongest after one curtain in the
-            # claims study v3, each trained on the same schedule towards its own curtains (+planner@planner.fallback)
-            # and tested with them, three seeds, against schedule_vkitti[_s<seed>] (DP)
-            for baseline in ("random", "fixed_30", "frontoparallel_uncertainty"):
+            # issue 23, "DP beats every baseline" on the schedule: each of the paper's seven baselines (first the three
+            # strongest after one curtain in the claims study v3) trained on the same schedule towards its own curtains
+            # (+planner@planner.fallback) and tested with them, three seeds, against schedule_vkitti[_s<seed>] (DP)
+            for baseline in ("random", "fixed_30", "frontoparallel_uncertainty", "fixed_15", "fixed_45", "greedy_random",
+                             "greedy_minvel"):
                 for seed in range(3):
                     name = f"schedule_{baseline}_vkitti" + (f"_s{seed}" if seed else "")
                     jobs += [(name, "lc_active.train", [*schedule, f"+planner@planner.fallback={baseline}", f"seed={seed}",
