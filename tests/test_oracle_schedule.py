@@ -95,4 +95,4 @@ def test_a_baseline_on_the_schedule_is_tested_with_its_own_curtains(compose, smo
     z = torch.cat([d.flatten() for d in depths])
     assert depths and bool((z[~z.isnan()] == 15.0).all())
     title = (tmp_path / "eval" / "sweep_test.md").read_text().splitlines()[0]
-    assert "planner oracle (ground-truth share 0.00, the rest by FixedDepthPlanner)" in title, title
+    assert "planner oracle (ground-truth share 0.00, the rest by FixedDepthPlanner at 15 m)" in title, title

@@ -150,3 +150,21 @@ def test_a_fallback_planner_places_the_curtains_not_drawn_from_ground_truth():
     assert mixed.node_indices is None and bool(mixed.feasible.all())
     with pytest.raises(ValueError, match="fallback"):
         OraclePlanner(DEVICE, fallback=OraclePlanner)
+
+
+def test_the_sweep_title_names_what_placed_the_curtains_not_drawn_from_ground_truth():
+    """A run's title tells the baselines apart: the fixed depths by their depth, the greedy walks by their ties."""
+    from functools import partial
+
+    from lc_active.callbacks.labels import planner_label
+    from lc_active.planning.baselines import FixedDepthPlanner, GreedyPlanner
+
+    def label(share, fallback=None):
+        return planner_label("oracle", OraclePlanner(DEVICE, oracle_fraction=share, fallback=fallback))
+
+    assert label(1.0) == "oracle"
+    assert label(0.25) == "oracle (ground-truth share 0.25, the rest by the DP on the map)"
+    assert label(0.0, partial(FixedDepthPlanner, depth_m=15.0)) == \
+        "oracle (ground-truth share 0.00, the rest by FixedDepthPlanner at 15 m)"
+    assert label(0.0, partial(GreedyPlanner, ties="minvel")) == \
+        "oracle (ground-truth share 0.00, the rest by GreedyPlanner (ties: minvel))"

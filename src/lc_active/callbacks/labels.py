@@ -95,11 +95,16 @@ def weights_label(trainer) -> str:
 def planner_label(name: str, planner) -> str:
     """``name`` (the planner's config name), and for a ground-truth planner that mixes (``oracle_fraction < 1``, e.g.
     at the end of a schedule) its share and what places the other curtains, e.g. ``oracle (ground-truth share 0.00,
-    the rest by RandomFrontoparallelPlanner)``."""
+    the rest by RandomFrontoparallelPlanner)`` or ``(..., the rest by FixedDepthPlanner at 30 m)``."""
     share = getattr(planner, "oracle_fraction", None)
     if share is None or share >= 1.0:
         return name
-    rest = type(planner.fallback).__name__ if getattr(planner, "fallback", None) is not None else "the DP on the map"
+    fallback = getattr(planner, "fallback", None)
+    rest = "the DP on the map" if fallback is None else type(fallback).__name__
+    if hasattr(fallback, "depth_m"):  # the three fixed-depth baselines differ only there
+        rest += f" at {fallback.depth_m:g} m"
+    elif hasattr(fallback, "ties"):  # the two greedy walks differ only there
+        rest += f" (ties: {fallback.ties})"
     return f"{name} (ground-truth share {share:.2f}, the rest by {rest})"
 
 
