@@ -22,12 +22,11 @@ from pathlib import Path
 import torch
 from hydra.utils import instantiate
 
-from lc_active.compose import compose_config  # noqa: E402
-
-from lc_active.calibration import bce, collect_anchor_logits, fit_platt, reliability  # noqa: E402
-from lc_active.pretrained import resolve_checkpoint  # noqa: E402
-from lc_active.train import build  # noqa: E402
-from lc_active.uncertainty import binary_entropy_bits  # noqa: E402
+from lc_active.calibration import bce, collect_anchor_logits, fit_platt, reliability
+from lc_active.compose import compose_config
+from lc_active.pretrained import resolve_checkpoint
+from lc_active.train import build
+from lc_active.uncertainty import binary_entropy_bits
 
 EDGES = (0.0, 0.001, 0.003, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 1.0)
 

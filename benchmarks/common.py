@@ -9,8 +9,7 @@ from pathlib import Path
 
 from hydra.utils import instantiate
 
-from lc_active.compose import compose_config  # noqa: E402
-
+from lc_active.compose import compose_config
 
 def config_and_split(overrides: list[str], split: str, scratch: str):
     """``(cfg, dataset)``: the composed ``conf/train.yaml`` with ``overrides`` (Hydra's run dir ``scratch``) and

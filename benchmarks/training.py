@@ -22,11 +22,10 @@ from pathlib import Path
 import torch
 from hydra.utils import instantiate
 
-from lc_active.compose import compose_config  # noqa: E402
-
-from lc_active.data.scene import collate_scenes  # noqa: E402
-from lc_active.lit_module import training_targets  # noqa: E402
-from lc_active.train import build  # noqa: E402
+from lc_active.compose import compose_config
+from lc_active.data.scene import collate_scenes
+from lc_active.lit_module import training_targets
+from lc_active.train import build
 
 
 def main() -> None:
