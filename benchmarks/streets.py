@@ -46,6 +46,7 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from claims_plan import BASELINES  # noqa: E402
 from claims_stats import paired, read_sweep, t_interval  # noqa: E402
 from common import compose_config  # noqa: E402
 
@@ -318,12 +319,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          (f"oracle_schedule_vkitti_s{seed}", "lc_active.evaluate", [*test, "planner=oracle"], name),
                          # the planner's map: the car probabilities instead of their entropy (curtains to likely cars)
                          (f"probability_{name}", "lc_active.evaluate", [*test, "utility=probability"], name)]
-            # issue 23, "DP beats every baseline" on the schedule: each of the paper's seven baselines (first the three
+            # issue 23, "DP beats every baseline" on the schedule: each of the paper's seven baselines (first run: the three
             # strongest after one curtain in the claims study v3) trained on the same schedule towards its own curtains
             # (+planner@planner.fallback) and tested with them, three seeds, against schedule_vkitti[_s<seed>] (DP);
             # fixed 30 m, whose seeds spread most (std 1.6 after one curtain against 0.2-0.4), five like DP
-            for baseline in ("random", "fixed_30", "frontoparallel_uncertainty", "fixed_15", "fixed_45", "greedy_random",
-                             "greedy_minvel"):
+            for baseline in BASELINES:
                 for seed in range(5 if baseline == "fixed_30" else 3):
                     name = f"schedule_{baseline}_vkitti" + (f"_s{seed}" if seed else "")
                     jobs += [(name, "lc_active.train", [*schedule, f"+planner@planner.fallback={baseline}", f"seed={seed}",

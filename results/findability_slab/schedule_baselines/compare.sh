@@ -9,6 +9,7 @@ python - > $here/compare.txt <<'PY'
 import sys
 from pathlib import Path
 sys.path.insert(0, "benchmarks")
+from claims_plan import BASELINES
 from claims_stats import read_sweep, t_interval, welch
 runs = Path("results/streets/runs")
 def family(name):
@@ -20,8 +21,7 @@ print(f"the schedule from ground-truth training curtains, each family trained to
 for metric in ("R11", "R40"):
     key = f"3d/moderate/iou0.5/{metric}"
     print(f"\n{metric}: DP ({len(dp)} seeds) after 0 / 1 / 3 curtains: " + " / ".join(str(t_interval([r[k][key] for r in dp])) for k in (0, 1, 3)))
-    for baseline in ("random", "fixed_30", "frontoparallel_uncertainty", "fixed_15", "fixed_45", "greedy_random",
-                     "greedy_minvel"):
+    for baseline in BASELINES:
         b = family(f"schedule_{baseline}_vkitti")
         if not b:
             print(f"{'':4}{baseline}: not run yet")

@@ -100,11 +100,7 @@ def planner_label(name: str, planner) -> str:
     if share is None or share >= 1.0:
         return name
     fallback = getattr(planner, "fallback", None)
-    rest = "the DP on the map" if fallback is None else type(fallback).__name__
-    if hasattr(fallback, "depth_m"):  # the three fixed-depth baselines differ only there
-        rest += f" at {fallback.depth_m:g} m"
-    elif hasattr(fallback, "ties"):  # the two greedy walks differ only there
-        rest += f" (ties: {fallback.ties})"
+    rest = "the DP on the map" if fallback is None else str(fallback)
     return f"{name} (ground-truth share {share:.2f}, the rest by {rest})"
 
 

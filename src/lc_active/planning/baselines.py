@@ -53,6 +53,9 @@ class FixedDepthPlanner(_Frontoparallel):
             raise ValueError(f"depth_m must be positive, got {depth_m}")
         self.depth_m = float(depth_m)
 
+    def __str__(self) -> str:
+        return f"{type(self).__name__} at {self.depth_m:g} m"
+
     def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None, scenes=None, cloud=None,
              detections=None) -> Plan:
         depth = torch.full((utilities_map.shape[0],), self.depth_m, dtype=torch.float64, device=utilities_map.device)
@@ -121,6 +124,9 @@ class GreedyPlanner(GraphPlanner):
             raise ValueError(f"ties must be 'random' or 'minvel', got {ties!r}")
         super().__init__(device, **kwargs)
         self.ties = ties
+
+    def __str__(self) -> str:
+        return f"{type(self).__name__} (ties: {self.ties})"
 
     def _uniform(self, shape, generator, device) -> torch.Tensor:
         where = generator.device if generator is not None else device

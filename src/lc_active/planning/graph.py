@@ -85,6 +85,11 @@ class Planner(abc.ABC):
     def __init__(self, device: LightCurtainDevice):
         self.device = device
 
+    def __str__(self) -> str:
+        """What places the curtains, for titles: the class name, and where planners of one class differ, what sets
+        them apart (e.g. ``FixedDepthPlanner at 30 m``)."""
+        return type(self).__name__
+
     @abc.abstractmethod
     def plan(self, utilities_map: torch.Tensor, grid: BevGrid, generator: torch.Generator | None = None, scenes=None, cloud=None,
              detections=None) -> Plan:
