@@ -346,6 +346,26 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # a pilot (one seed): the schedule with three times the steps (long_vkitti, the paper's training, gained +8.2
             # from one curtain at 4500 steps)
             jobs += [("schedule_long_vkitti", "lc_active.train", [*schedule, "trainer.max_steps=4500", "eval_curtains=3"], None)]
+            # issue 23, the first curtain's aim: the schedule with an error head (lc_active/error_map.py) that learns the
+            # error oracle's map from the detector's own detections; the detector is the schedule's (the head reads
+            # detached features). Each model is tested three ways, paired: the DP on its entropy (the run's own sweep),
+            # the DP on the head's map (utility=errors, no ground truth read), and the error oracle (the bound)
+            for seed in range(5):
+                name = "errhead_schedule_vkitti" + (f"_s{seed}" if seed else "")
+                test = ["+experiment=synthetic_gt_schedule_errors", r, *_tested(_last(name))]
+                jobs += [(name, "lc_active.train", ["+experiment=synthetic_gt_schedule_errors", r, f"seed={seed}",
+                                                    "eval_curtains=3"], None),
+                         (f"learned_{name}", "lc_active.evaluate", [*test, "planner=dp", "utility=errors"], name),
+                         (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
+            # the same with the head's map also in training (utility=errors: the schedule's DP curtains aim at the predicted
+            # errors, as at test), tested with it (its own sweep), with the entropy DP and with the error oracle
+            for seed in range(5):
+                name = "errtrain_schedule_vkitti" + (f"_s{seed}" if seed else "")
+                test = ["+experiment=synthetic_gt_schedule_errors", r, *_tested(_last(name))]
+                jobs += [(name, "lc_active.train", ["+experiment=synthetic_gt_schedule_errors", r, "utility=errors",
+                                                    f"seed={seed}", "eval_curtains=3"], None),
+                         (f"entropy_{name}", "lc_active.evaluate", [*test, "planner=dp"], name),
+                         (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
             # issue 21, one change against the main job: box residuals and direction trained only on the positives of
             # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without
             # one, results/streets.md section 9), five seeds, on the held-out and the unseen world (against dp3_s<seed>)

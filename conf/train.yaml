@@ -26,7 +26,7 @@ generation: online       # online = curtains from the current weights (Algorithm
 noise: null              # curtain-return noise preset for training and the main sweep: null | paper10
 eval_curtains: 10        # the curtain sweep evaluates AP after 0..eval_curtains curtains
 uncertainty_reduce: mean # entropy over anchor rotations: mean (paper) | max
-utility: entropy         # what the planner maximises: entropy (paper) | visibility (+ prior entropy where unobserved) | probability (the car probabilities)
+utility: entropy         # what the planner maximises: entropy (paper) | visibility (+ prior entropy where unobserved) | probability (the car probabilities) | errors (the error head's map of the detector's own errors: model.error_head=true, lc_active/error_map.py)
 prior_occupancy: null    # p0 of the visibility utility: a number (conf/experiment/synthetic_visibility.yaml) or the path of a prior map p0(cell) (benchmarks/prior_occupancy.py --map)
 beam_visibility: column  # what a LiDAR beam observes for the visibility utility: column (every cell it crosses) | slab (objects taller than the beam there; lc_active.visibility)
 curtain_memory: false    # cells an earlier curtain of the frame passed through are worth nothing to the next (true) or keep their entropy (paper)

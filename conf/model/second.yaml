@@ -47,6 +47,10 @@ nms_pre_max: 1000
 nms_post_max: 100
 post_center_range: [0.0, -40.0, -2.2, 70.4, 40.0, 0.8]
 
+# --- beyond the paper: a head that learns where the detector's own detections are wrong (lc_active/error_map.py),
+# on detached features; utility=errors gives its map to the planner
+error_head: false
+
 # --- optimisation (read by the training module through model.optim_hparams / build_optimizer)
 # The schedule's length is the trainer's max_steps (paper: 15775 = "10 VKITTI epochs" at batch 6, set by
 # +experiment=vkitti_3curtains); the batch size is data.batch_size; gradient clipping (global norm 10) is

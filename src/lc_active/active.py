@@ -25,6 +25,7 @@ import torch
 from hydra.utils import instantiate
 
 from lc_active.calibration import apply_calibration, as_calibration
+from lc_active.error_map import error_probability_map
 from lc_active.geometry.bev import BevGrid
 from lc_active.geometry.frames import cam_to_ego
 from lc_active.planning.factory import make_planner
@@ -36,7 +37,7 @@ from lc_active.visibility import load_prior_map, sensed_by_curtains, unobserved_
 __all__ = ["ActivePerception", "Step", "STAGES", "build_loop"]
 
 STAGES = ("lidar", "detector", "uncertainty", "planning", "curtain")
-UTILITIES = ("entropy", "visibility", "probability")
+UTILITIES = ("entropy", "visibility", "probability", "errors")
 
 
 @dataclass
@@ -50,7 +51,8 @@ class Step:
             ``calibration`` the entropy of the calibrated probabilities (``lc_active.calibration``).
         utility: (B, nx, nz) the map the planner was given: ``uncertainty`` itself, with
             ``utility="visibility"`` the visibility-aware utility (``lc_active.visibility``), with
-            ``utility="probability"`` the car probabilities (``lc_active.uncertainty.probability_map``).
+            ``utility="probability"`` the car probabilities (``lc_active.uncertainty.probability_map``), with
+            ``utility="errors"`` the error head's map (``lc_active.error_map.error_probability_map``).
         grid: the map's ``BevGrid`` (camera xz).
         profile: (B, T, 2) the curtain placed from this step's map (None at the last step).
         feasible: (B,) bool, whether that curtain satisfied the device limits.
@@ -82,7 +84,9 @@ class ActivePerception:
         utility: what the planner maximises: ``"entropy"`` (the paper), ``"visibility"`` (entropy, and the
             prior's entropy in cells no sensor has observed; see ``lc_active.visibility``) or ``"probability"``
             (the detector's car probability itself, ``lc_active.uncertainty.probability_map``: curtains go where
-            cars are likely, sure or not, rather than where the detector is unsure).
+            cars are likely, sure or not, rather than where the detector is unsure) or ``"errors"`` (the
+            probability that a cell holds one of the detector's own errors, from its error head,
+            ``lc_active.error_map``; the detector needs ``error_head=True``).
         prior_occupancy: p0 of the visibility utility (required with ``utility="visibility"``): a number, or the
             path of a prior map ``p0(cell)`` (``lc_active.visibility.load_prior_map``).
         beam_visibility: what a LiDAR beam observes for the visibility utility: ``"column"`` (every cell it
@@ -240,6 +244,8 @@ class ActivePerception:
                         step.utility = step.uncertainty
                         if self.utility == "probability":
                             step.utility = anchor_map_to_camera_grid(probability_map(logits, self.uncertainty_reduce), detector.anchors)[0]
+                        elif self.utility == "errors":
+                            step.utility = anchor_map_to_camera_grid(error_probability_map(outputs), detector.anchors)[0]
                         elif self.utility == "visibility":
                             unseen = unobserved_share(lidar_points, batch, step.grid, executed, **slab)
                             step.utility = visibility_utility(step.uncertainty, unseen, self.prior_occupancy)

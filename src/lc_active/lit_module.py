@@ -11,6 +11,7 @@ from __future__ import annotations
 import lightning as L
 import torch
 
+from lc_active.error_map import error_boxes, error_loss, error_target_map
 from lc_active.models.second.model import one_cpu_thread
 from lc_active.models.second.optim import build_optimizer
 
@@ -33,12 +34,16 @@ class ActiveDetectorModule(L.LightningModule):
         detector: the detector (``forward(points, batch_size)``, ``loss``, ``predict``, ``optim_hparams``).
         classes: trained classes (paper: Car only).
         total_steps: length of the one-cycle schedule; ``None`` = the trainer's estimated stepping batches.
+        neutral_classes: GT classes whose detections are neither true nor false positives in the error head's target
+            (KITTI: ``Van`` for ``Car``; only read when the detector has an error head, ``lc_active.error_map``).
     """
 
-    def __init__(self, detector: torch.nn.Module, classes: tuple[str, ...] = ("Car",), total_steps: int | None = None) -> None:
+    def __init__(self, detector: torch.nn.Module, classes: tuple[str, ...] = ("Car",), total_steps: int | None = None,
+                 neutral_classes: tuple[str, ...] = ("Van",)) -> None:
         super().__init__()
         self.detector = detector
         self.classes = tuple(classes)
+        self.neutral_classes = tuple(neutral_classes)
         self.total_steps = total_steps
         self.batchnorm_frozen = False  # set by PopulationBatchNorm(statistics="frozen"); kept in checkpoints
         self.save_hyperparameters(ignore=["detector"])
@@ -53,14 +58,26 @@ class ActiveDetectorModule(L.LightningModule):
                 if isinstance(m, torch.nn.modules.batchnorm._BatchNorm):
                     m.eval()
         outputs = self.detector(batch.points, len(scenes))
-        losses = self.detector.loss(outputs, training_targets(scenes.boxes, scenes.names, self.classes), batch.points)
+        gts = training_targets(scenes.boxes, scenes.names, self.classes)
+        losses = self.detector.loss(outputs, gts, batch.points)
         bs = len(scenes)
+        if "error_logits" in outputs:  # the error head learns where these very detections are wrong
+            losses["error"] = self.error_head_loss(outputs, gts, training_targets(scenes.boxes, scenes.names, self.neutral_classes))
+            losses["loss"] = losses["loss"] + losses["error"]
+            self.log("train/error", losses["error"].detach(), batch_size=bs)
         self.log("train/loss", losses["loss"], prog_bar=True, batch_size=bs)
         for key in ("cls", "loc", "dir"):
             self.log(f"train/{key}", losses[key], batch_size=bs)
         self.log("train/curtains", batch.num_curtains.float().mean(), batch_size=bs)
         self.log("train/points", batch.points.new_tensor(batch.points.shape[0] / bs), batch_size=bs)
         return losses["loss"]
+
+    def error_head_loss(self, outputs: dict, gts: list[torch.Tensor], neutral: list[torch.Tensor]) -> torch.Tensor:
+        """The error head's loss (``lc_active.error_map``): its target is the footprints of the errors of the
+        detections decoded from ``outputs`` (the error oracle's rule, at the model's score threshold)."""
+        detections = self.detector.predict(outputs)
+        boxes = error_boxes(detections, gts, neutral, score_threshold=self.detector.post_cfg["score_threshold"])
+        return error_loss(outputs["error_logits"], error_target_map(boxes, self.detector.anchors))
 
     def on_save_checkpoint(self, checkpoint: dict) -> None:
         checkpoint["batchnorm_frozen"] = self.batchnorm_frozen

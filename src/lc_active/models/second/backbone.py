@@ -7,7 +7,7 @@ import math
 import torch
 from torch import nn
 
-__all__ = ["RPN", "AnchorHead"]
+__all__ = ["RPN", "AnchorHead", "ErrorHead"]
 
 
 def _bn2d(c: int) -> nn.BatchNorm2d:
@@ -66,3 +66,21 @@ class AnchorHead(nn.Module):
         box = self.conv_box(x).view(b, self.r, self.code, h, w).permute(0, 1, 3, 4, 2).contiguous()
         dirs = self.conv_dir(x).view(b, self.r, self.nbins, h, w).permute(0, 1, 3, 4, 2).contiguous()
         return {"cls_logits": self.conv_cls(x), "box_preds": box, "dir_logits": dirs}
+
+
+class ErrorHead(nn.Module):
+    """Per-cell logit that the cell lies in the footprint of one of the detector's own errors (``lc_active.error_map``).
+
+    Conv3x3 (``in_channels`` -> ``hidden``) + ReLU + Conv1x1 (-> 1), no BatchNorm (its statistics would depend on the
+    batch's mix of curtain counts). It reads the RPN's features *detached*, so its loss leaves the detector's own
+    weights as they would train without it. The bias starts at the prior ``pi = 0.01``, as the class head's.
+    Shapes: (B, in_channels, H, W) -> (B, H, W).
+    """
+
+    def __init__(self, in_channels: int, hidden: int = 16, prior: float = 0.01) -> None:
+        super().__init__()
+        self.net = nn.Sequential(nn.Conv2d(in_channels, hidden, 3, padding=1), nn.ReLU(), nn.Conv2d(hidden, 1, 1))
+        nn.init.constant_(self.net[-1].bias, -math.log((1 - prior) / prior))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.net(x.detach()).squeeze(1)

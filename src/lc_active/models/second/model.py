@@ -2,6 +2,7 @@
 
     points (P, 5) ──Voxelizer──► voxels ──MeanVFE──► (V, 4) ──SpMiddleFHD──► BEV (B, C, NY, NX)
       ──RPN──► (B, F, NY, NX) ──AnchorHead──► cls (B,R,NY,NX), box (B,R,NY,NX,7), dir (B,R,NY,NX,2)
+                              └─(detached)─ErrorHead──► error (B,NY,NX)   (optional, ``error_head=True``)
 
 Frames: ego (x forward, y left, z up, metres, origin at the camera). BEV rows index ego y
 (increasing), columns ego x (increasing); anchor ``(r, j, i)`` is ``self.anchors[r, j, i]``.
@@ -17,7 +18,7 @@ import torch
 from torch import nn
 
 from .anchors import make_anchors
-from .backbone import RPN, AnchorHead
+from .backbone import RPN, AnchorHead, ErrorHead
 from .losses import second_loss
 from .middle import SpMiddleFHD
 from .postprocess import decode_predictions
@@ -101,6 +102,7 @@ class SECOND(nn.Module):
         nms_pre_max: int = 1000,
         nms_post_max: int = 100,
         post_center_range: Sequence[float] | None = (0.0, -40.0, -2.2, 70.4, 40.0, 0.8),
+        error_head: bool = False,
         optim: Mapping[str, Any] | None = None,
     ) -> None:
         super().__init__()
@@ -111,6 +113,10 @@ class SECOND(nn.Module):
         self.rpn = RPN(self.middle.out_channels, rpn_filters, rpn_layers, rpn_upsample_filters)
         self.num_anchors_per_loc = len(anchor_rotations)
         self.head = AnchorHead(self.rpn.out_channels, self.num_anchors_per_loc, 7, num_dir_bins)
+        self.error_head = None
+        if error_head:  # drawn from a forked generator: the detector's weights and later draws stay those without it
+            with torch.random.fork_rng(devices=[]):
+                self.error_head = ErrorHead(self.rpn.out_channels)
         anchors = make_anchors(point_cloud_range, self.middle.bev_shape, anchor_size_lwh, anchor_z_centre, anchor_rotations)
         self.register_buffer("anchors", anchors, persistent=False)  # (R, NY, NX, 7) ego
         check_matching(matching, anchor_rotations)
@@ -141,7 +147,8 @@ class SECOND(nn.Module):
             batch_size: B >= 1.
         Returns dict:
             ``cls_logits`` (B, R, NY, NX), ``box_preds`` (B, R, NY, NX, 7) box-coder residuals w.r.t.
-            ``self.anchors``, ``dir_logits`` (B, R, NY, NX, 2), ``num_voxels`` (B,) int64.
+            ``self.anchors``, ``dir_logits`` (B, R, NY, NX, 2), ``num_voxels`` (B,) int64; with the error head
+            also ``error_logits`` (B, NY, NX) (:mod:`lc_active.error_map`).
         """
         if batch_size < 1:
             raise ValueError("batch_size must be >= 1")
@@ -150,7 +157,10 @@ class SECOND(nn.Module):
             vox = self.voxelizer(points, batch_size)
             feats = self.vfe(vox)
             bev = self.middle(feats, vox["voxel_coords"], batch_size)  # (B, C, NY, NX)
-            out = self.head(self.rpn(bev))
+            features = self.rpn(bev)
+            out = self.head(features)
+            if self.error_head is not None:
+                out["error_logits"] = self.error_head(features)
         out["num_voxels"] = vox["voxels_per_sample"]
         return out
 
