@@ -27,6 +27,7 @@ from common import add_trained_loop_arguments, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.error_map import error_boxes, error_probability_map, error_target_map  # noqa: E402
+from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.lit_module import training_targets  # noqa: E402
 from lc_active.planning.oracle import detection_errors  # noqa: E402
 from lc_active.uncertainty import entropy_map  # noqa: E402
@@ -53,8 +54,9 @@ def top_share(scores: torch.Tensor, labels: torch.Tensor, fraction: float) -> fl
 
 def collect(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
     """Flattened over the cells of ``frames`` frames: ``head`` and ``entropy`` (N,) and the bool targets ``error``,
-    ``missed`` (cells of missed cars) and ``fp`` (cells of false positives)."""
-    out = {k: [] for k in ("head", "entropy", "error", "missed", "fp")}
+    ``missed`` (cells of missed cars), ``seen`` and ``unseen`` (of the missed cars the first look has at least one
+    point on, box grown by 0.1 m, and of those it has none on) and ``fp`` (cells of false positives)."""
+    out = {k: [] for k in ("head", "entropy", "error", "missed", "seen", "unseen", "fp")}
     with torch.no_grad():
         for start in range(0, frames, 4):
             scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, frames))])
@@ -63,15 +65,18 @@ def collect(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
             detections = detector.predict(outputs)
             gts = training_targets(scenes.boxes, scenes.names, ("Car",))
             vans = training_targets(scenes.boxes, scenes.names, ("Van",))
-            missed, fps = [], []
+            missed, seen, unseen, fps = [], [], [], []
             for b, det in enumerate(detections):
                 dets = det["boxes"].to(torch.float64).reshape(-1, 7)
                 m, f, _ = detection_errors(dets, det["scores"], gts[b].to(torch.float64), vans[b].to(torch.float64),
                                            detector.post_cfg["score_threshold"])
-                missed.append(gts[b].to(torch.float64)[m])
+                cars = gts[b].to(torch.float64)[m]
+                hit = points_in_boxes(points[points[:, 0] == b, 1:4].to(torch.float64), cars, 0.1).any(0)
+                missed.append(cars), seen.append(cars[hit]), unseen.append(cars[~hit])
                 fps.append(dets[f])
             out["error"].append(error_target_map(error_boxes(detections, gts, vans, detector.post_cfg["score_threshold"]), detector.anchors))
-            out["missed"].append(error_target_map(missed, detector.anchors))
+            for key, boxes in (("missed", missed), ("seen", seen), ("unseen", unseen)):
+                out[key].append(error_target_map(boxes, detector.anchors))
             out["fp"].append(error_target_map(fps, detector.anchors))
             out["head"].append(error_probability_map(outputs))
             out["entropy"].append(entropy_map(outputs["cls_logits"]))
@@ -81,22 +86,25 @@ def collect(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
 def report(rec: dict[str, torch.Tensor]) -> str:
     error = rec["error"]
     lines = [f"{rec['head'].numel()} cells, error cells {100 * float(error.float().mean()):.2f} % "
-             f"(missed cars {100 * float(rec['missed'].float().mean()):.2f} %, false positives {100 * float(rec['fp'].float().mean()):.2f} %)",
-             "", "| map | AUC, all errors | AUC, missed cars | AUC, false positives | errors in top 1 % | errors in top 5 % |",
-             "|---|---|---|---|---|---|"]
+             f"(missed cars {100 * float(rec['missed'].float().mean()):.2f} %: with a point of the first look "
+             f"{100 * float(rec['seen'].float().mean()):.2f} %, without {100 * float(rec['unseen'].float().mean()):.2f} %; "
+             f"false positives {100 * float(rec['fp'].float().mean()):.2f} %)",
+             "", "| map | AUC, all errors | AUC, missed cars | seen missed cars | unseen missed cars | AUC, false positives "
+             "| errors in top 1 % | errors in top 5 % |", "|---|---|---|---|---|---|---|---|"]
     for name in ("head", "entropy"):
         s = rec[name]
         # each kind against the cells without any error
-        aucs = [roc_auc(s, error)] + [roc_auc(s[kind | ~error], kind[kind | ~error]) for kind in (rec["missed"], rec["fp"])]
+        aucs = [roc_auc(s, error)] + [roc_auc(s[kind | ~error], kind[kind | ~error])
+                                      for kind in (rec["missed"], rec["seen"], rec["unseen"], rec["fp"])]
         lines.append(f"| {name} | " + " | ".join(f"{a:.3f}" for a in aucs)
                      + f" | {100 * top_share(s, error, 0.01):.1f} % | {100 * top_share(s, error, 0.05):.1f} % |")
     head = rec["head"]
     lines += ["", f"head calibration: mean predicted {100 * float(head.mean()):.2f} % against observed {100 * float(error.float().mean()):.2f} %"]
-    edges = torch.quantile(head.double(), torch.tensor([0.0, 0.5, 0.9, 0.99, 1.0], dtype=torch.float64))
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        cells = (head.double() >= lo) & (head.double() <= hi)
-        lines.append(f"  predicted {100 * float(lo):.2f}-{100 * float(hi):.2f} %: mean {100 * float(head[cells].mean()):.2f} %, "
-                     f"observed {100 * float(error[cells].float().mean()):.2f} % ({int(cells.sum())} cells)")
+    order = torch.argsort(head, stable=True)  # bins by rank, so that tied predictions cannot fall into two bins
+    for lo, hi in ((0.0, 0.5), (0.5, 0.9), (0.9, 0.99), (0.99, 1.0)):
+        cells = order[int(lo * order.numel()):int(hi * order.numel())]
+        lines.append(f"  cells ranked {100 * lo:.0f}-{100 * hi:.0f} % by the head: mean predicted {100 * float(head[cells].mean()):.2f} %, "
+                     f"observed {100 * float(error[cells].float().mean()):.2f} % ({cells.numel()} cells)")
     return "\n".join(lines)
 
 

@@ -352,19 +352,23 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # the DP on the head's map (utility=errors, no ground truth read), and the error oracle (the bound)
             for seed in range(5):
                 name = "errhead_schedule_vkitti" + (f"_s{seed}" if seed else "")
-                test = ["+experiment=synthetic_gt_schedule_errors", r, *_tested(_last(name))]
+                # tested as the schedule's models were (the schedule experiment would also set the oracle's settings)
+                test = ["+experiment=synthetic_3curtains", r, "model.error_head=true", *_tested(_last(name))]
                 jobs += [(name, "lc_active.train", ["+experiment=synthetic_gt_schedule_errors", r, f"seed={seed}",
                                                     "eval_curtains=3"], None),
-                         (f"learned_{name}", "lc_active.evaluate", [*test, "planner=dp", "utility=errors"], name),
+                         (f"learned_{name}", "lc_active.evaluate", [*test, "utility=errors"], name),
                          (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
+                if seed == 0:  # where the error oracle's gain lies: its curtains on the missed cars only, on the FPs only
+                    jobs += [(f"errors_missedonly_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors", "planner.fp_weight=0"], name),
+                             (f"errors_fponly_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors", "planner.missed_weight=0"], name)]
             # the same with the head's map also in training (utility=errors: the schedule's DP curtains aim at the predicted
             # errors, as at test), tested with it (its own sweep), with the entropy DP and with the error oracle
             for seed in range(5):
                 name = "errtrain_schedule_vkitti" + (f"_s{seed}" if seed else "")
-                test = ["+experiment=synthetic_gt_schedule_errors", r, *_tested(_last(name))]
+                test = ["+experiment=synthetic_3curtains", r, "model.error_head=true", *_tested(_last(name))]
                 jobs += [(name, "lc_active.train", ["+experiment=synthetic_gt_schedule_errors", r, "utility=errors",
                                                     f"seed={seed}", "eval_curtains=3"], None),
-                         (f"entropy_{name}", "lc_active.evaluate", [*test, "planner=dp"], name),
+                         (f"entropy_{name}", "lc_active.evaluate", test, name),
                          (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
             # issue 21, one change against the main job: box residuals and direction trained only on the positives of
             # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without

@@ -64,6 +64,10 @@ class SECOND(nn.Module):
     ``dir_limit_offset = 0`` (bin 0 <-> [0, pi)). The spec lists SECOND's ``direction_limit_offset: 1``,
     which with this target decodes every box pi off (seen in our overfit run), so the default is 0.
 
+    ``error_head=True`` adds :class:`.backbone.ErrorHead` on the RPN's detached features (output ``error_logits``; its
+    target and loss are :mod:`lc_active.error_map`'s, computed by the training module); without it the state dict and
+    the outputs are the paper's model's.
+
     ``optim`` is not used by the module: it carries the optimiser/schedule hyper-parameters of the preset
     (see :func:`.optim.build_optimizer`) so that one config file holds the whole paper configuration.
     """

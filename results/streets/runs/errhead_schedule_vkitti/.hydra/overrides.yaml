@@ -1,0 +1,4 @@
+- +experiment=synthetic_gt_schedule_errors
+- relief=vkitti
+- seed=0
+- eval_curtains=3

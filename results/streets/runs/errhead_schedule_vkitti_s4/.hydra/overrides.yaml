@@ -1,0 +1,4 @@
+- +experiment=synthetic_gt_schedule_errors
+- relief=vkitti
+- seed=4
+- eval_curtains=3

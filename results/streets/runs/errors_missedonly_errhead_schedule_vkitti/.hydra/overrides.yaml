@@ -1,0 +1,8 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- model.error_head=true
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=results/streets/runs/errhead_schedule_vkitti/checkpoints/last.ckpt
+- planner=oracle_errors
+- planner.fp_weight=0
