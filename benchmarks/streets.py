@@ -334,9 +334,10 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # strongest after one curtain in the claims study v3) trained on the same schedule towards its own curtains
             # (+planner@planner.fallback) and tested with them, three seeds, against schedule_vkitti[_s<seed>] (DP);
             # fixed 30 m, whose seeds spread most (std 1.6 after one curtain against 0.2-0.4), five like DP; fixed 15 m and
-            # greedy with random ties, the two DP was not above with three seeds, five (seeds 3, 4 added after that result)
+            # greedy with random ties, the two DP was not above with three seeds, five (seeds 3, 4 added after that result);
+            # then seeds 3 and 4 for the other four too, so that every baseline has five (no sequential choice of seeds)
             for baseline in BASELINES:
-                for seed in range(5 if baseline in ("fixed_30", "fixed_15", "greedy_random") else 3):
+                for seed in range(5):
                     name = f"schedule_{baseline}_vkitti" + (f"_s{seed}" if seed else "")
                     jobs += [(name, "lc_active.train", [*schedule, f"+planner@planner.fallback={baseline}", f"seed={seed}",
                                                         "eval_curtains=3"], None)]

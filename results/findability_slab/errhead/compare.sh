@@ -3,7 +3,8 @@
 # tested three ways on the same models, paired: the DP on the entropy (the run's own sweep), the DP on the head's map
 # (learned_errhead_schedule_vkitti[_s<seed>], utility=errors) and the error oracle (errors_errhead_schedule_vkitti[_s<seed>]);
 # against the schedule without the head (dp_schedule_vkitti[_s<seed>]), Welch. Also each model's head probed on 100 test
-# frames (benchmarks/error_head.py). Seeds: the arguments (default 0 1 2 3 4; each needs its runs,
+# frames (benchmarks/error_head.py). Then the same with the head's map in training as well (errtrain_schedule_vkitti*).
+# Seeds: the arguments (default 0 1 2 3 4; each needs its runs,
 # benchmarks/streets.py runs --only ...).
 cd "$(dirname "$0")/../../.." && here=results/findability_slab/errhead
 seeds=${*:-0 1 2 3 4}
@@ -17,6 +18,13 @@ python benchmarks/paired_sweeps.py --welch --gain 1 --over 0 --seeds $seeds --a 
   --b $(s0 $runs/dp_schedule_vkitti) > $here/entropy_vs_schedule.txt
 python benchmarks/paired_sweeps.py --welch --gain 1 --over 0 --seeds $seeds --a $(s0 $runs/learned_errhead_schedule_vkitti) \
   --b $(s0 $runs/dp_schedule_vkitti) > $here/learned_vs_schedule.txt
+# trained with the head's map too (errtrain_schedule_vkitti[_s<seed>], utility=errors in training and in its own sweep)
+python benchmarks/paired_sweeps.py --gain 1 --over 0 --seeds $seeds --a $(s0 $runs/errtrain_schedule_vkitti) \
+  --b $(s0 $runs/entropy_errtrain_schedule_vkitti) > $here/errtrain_learned_vs_entropy.txt
+python benchmarks/paired_sweeps.py --welch --gain 1 --over 0 --seeds $seeds --a $(s0 $runs/errtrain_schedule_vkitti) \
+  --b $(s0 $runs/errhead_schedule_vkitti) > $here/errtrain_vs_errhead.txt
+python benchmarks/paired_sweeps.py --gain 1 --over 0 --seeds $seeds --a $(s0 $runs/errors_errtrain_schedule_vkitti) \
+  --b $(s0 $runs/errtrain_schedule_vkitti) > $here/errtrain_errors_vs_learned.txt
 python - $seeds > $here/targets.txt <<'PY'
 import sys
 sys.path.insert(0, "benchmarks")
@@ -39,4 +47,4 @@ for s in $seeds; do
   f=$here/headprobe_s$s.txt
   [ -s $f ] || OMP_NUM_THREADS=1 python benchmarks/error_head.py --ckpt $runs/errhead_schedule_vkitti_s$s/checkpoints/last.ckpt relief=vkitti > $f
 done
-tail -n +1 $here/targets.txt $here/learned_vs_entropy.txt $here/errors_vs_entropy.txt $here/entropy_vs_schedule.txt $here/learned_vs_schedule.txt $here/headprobe_s*.txt
+tail -n +1 $here/targets.txt $here/errtrain_*.txt $here/learned_vs_entropy.txt $here/errors_vs_entropy.txt $here/entropy_vs_schedule.txt $here/learned_vs_schedule.txt $here/headprobe_s*.txt

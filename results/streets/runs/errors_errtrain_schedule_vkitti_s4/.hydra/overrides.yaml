@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- model.error_head=true
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=/work/main/results/streets/runs/errtrain_schedule_vkitti_s4/checkpoints/last.ckpt
+- planner=oracle_errors

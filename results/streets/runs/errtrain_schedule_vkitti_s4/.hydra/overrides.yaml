@@ -1,0 +1,5 @@
+- +experiment=synthetic_gt_schedule_errors
+- relief=vkitti
+- utility=errors
+- seed=4
+- eval_curtains=3
