@@ -59,7 +59,8 @@ def test_a_scheduled_model_is_evaluated_with_the_final_share(compose, smoke_data
                    "trainer.enable_progress_bar=false"], tmp_path / "eval", config_name="evaluate")
     datamodule, module, trainer = build(cfg)  # as lc_active.evaluate does, with the planner's calls recorded
     calls = record_shares(datamodule, trainer)
-    trainer.test(module, datamodule=datamodule, ckpt_path=cfg.ckpt_path)
+    with pytest.warns(UserWarning, match="not for the planner's configured 1.0.*oracle_final_fraction=null"):
+        trainer.test(module, datamodule=datamodule, ckpt_path=cfg.ckpt_path)
     assert calls and all(share == 0.0 for _, share in calls)  # not the configured 1.0: the DP's curtains
 
 

@@ -20,6 +20,8 @@ it: the test sweep of a schedule to 0 is the DP's.
 
 from __future__ import annotations
 
+import warnings
+
 import lightning as L
 
 __all__ = ["OracleFractionSchedule"]
@@ -78,5 +80,15 @@ class OracleFractionSchedule(L.Callback):
 
     def on_test_start(self, trainer: L.Trainer, pl_module: L.LightningModule) -> None:
         # the curtains the trained detector was handed over to, also when a checkpoint is evaluated without a fit
-        if self.final_fraction is not None:
-            self._planner(trainer).oracle_fraction = self.final_fraction
+        if self.final_fraction is None:
+            return
+        planner = self._planner(trainer)
+        if planner.oracle_fraction != self.final_fraction:  # an evaluation without the fit: say whose curtains these are
+            fallback = getattr(planner, "fallback", None)
+            fallback = "the DP on the loop's map" if fallback is None else type(fallback).__name__
+            warnings.warn(
+                f"oracle_final_fraction={self.final_fraction}: the test curtains are placed from ground truth for that share "
+                f"of the samples (where the schedule ended), not for the planner's configured {planner.oracle_fraction}; the "
+                f"others come from {fallback}. To test the oracle itself, set oracle_final_fraction=null",
+                stacklevel=2)
+        planner.oracle_fraction = self.final_fraction
