@@ -37,3 +37,7 @@ for metric in ("R11", "R40"):
               f"{t_interval(gain(b))}, DP's - {baseline}'s {welch(gain(dp), gain(b)) if len(b) > 1 else 'n/a'}")
 PY
 cat $here/compare.txt
+# the random-trained models tested with DP curtains against their own random ones, paired (the seeds done)
+seeds=$(for s in 0 1 2 3 4; do [ -f results/streets/runs/dp_schedule_random_vkitti_s$s/sweep_test.csv ] && echo $s; done)
+python benchmarks/paired_sweeps.py --gain 1 --over 0 --seeds $seeds --a 'results/streets/runs/dp_schedule_random_vkitti_s{seed}' \
+  --b 'results/streets/runs/schedule_random_vkitti_s{seed}' > $here/random_models_dp_vs_random.txt
