@@ -9,7 +9,8 @@ in the bird's-eye footprints of the missed cars, no detection at 3D IoU > 0.7, a
 over every anchor-grid cell of every frame, two maps are scored: the error head's ``sigmoid(error_logits)`` and the
 entropy the paper's planner maximises (mean over the anchor rotations). Printed: the share of error cells; each map's
 ROC AUC for them (the chance that an error cell outranks a cell without error; 0.5 = no better than chance), also for
-the missed cars' and the false positives' cells alone; the share of the error cells in each map's top 1 % and 5 % of
+the missed cars' cells alone (all, those the first look has a point on, those it has none on) and the false
+positives'; the share of the error cells in each map's top 1 % and 5 % of
 cells; and, for the head, its mean predicted probability against the observed share (calibration). Issue 23, the first
 curtain's aim (``results/findability.md``).
 """
@@ -26,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import add_trained_loop_arguments, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
-from lc_active.error_map import error_boxes, error_probability_map, error_target_map  # noqa: E402
+from lc_active.error_map import error_probability_map, error_target_map  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.lit_module import training_targets  # noqa: E402
 from lc_active.planning.oracle import detection_errors  # noqa: E402
@@ -74,8 +75,8 @@ def collect(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
                 hit = points_in_boxes(points[points[:, 0] == b, 1:4].to(torch.float64), cars, 0.1).any(0)
                 missed.append(cars), seen.append(cars[hit]), unseen.append(cars[~hit])
                 fps.append(dets[f])
-            out["error"].append(error_target_map(error_boxes(detections, gts, vans, detector.post_cfg["score_threshold"]), detector.anchors))
-            for key, boxes in (("missed", missed), ("seen", seen), ("unseen", unseen)):
+            errors = [torch.cat((m, f)) for m, f in zip(missed, fps)]  # the head's target (error_map.error_boxes)
+            for key, boxes in (("error", errors), ("missed", missed), ("seen", seen), ("unseen", unseen)):
                 out[key].append(error_target_map(boxes, detector.anchors))
             out["fp"].append(error_target_map(fps, detector.anchors))
             out["head"].append(error_probability_map(outputs))
