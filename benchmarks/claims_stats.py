@@ -17,6 +17,12 @@ def read_sweep(path: Path) -> list[dict[str, float]]:
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
 
 
+def seed_values(pattern: str, seeds, curtains: int, metric: str) -> list[float]:
+    """One metric (e.g. ``"3d/moderate/iou0.5/R11"``) after ``curtains`` curtains, from the test sweep
+    (``sweep_test.csv``) of each seed's run folder: ``pattern`` with ``{seed}`` filled in, in the order of ``seeds``."""
+    return [read_sweep(Path(pattern.format(seed=s)) / "sweep_test.csv")[curtains][metric] for s in seeds]
+
+
 def mean_std(values: list[float]) -> tuple[float, float | None]:
     """Mean and sample standard deviation (``None`` for a single value: unknown)."""
     m = sum(values) / len(values)

@@ -27,10 +27,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import add_trained_loop_arguments, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
-from lc_active.error_map import error_probability_map, error_target_map  # noqa: E402
+from lc_active.error_map import error_probability_map, error_split, error_target_map  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.lit_module import training_targets  # noqa: E402
-from lc_active.planning.oracle import detection_errors  # noqa: E402
 from lc_active.uncertainty import entropy_map  # noqa: E402
 
 
@@ -66,19 +65,13 @@ def collect(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
             detections = detector.predict(outputs)
             gts = training_targets(scenes.boxes, scenes.names, ("Car",))
             vans = training_targets(scenes.boxes, scenes.names, ("Van",))
-            missed, seen, unseen, fps = [], [], [], []
-            for b, det in enumerate(detections):
-                dets = det["boxes"].to(torch.float64).reshape(-1, 7)
-                m, f, _ = detection_errors(dets, det["scores"], gts[b].to(torch.float64), vans[b].to(torch.float64),
-                                           detector.post_cfg["score_threshold"])
-                cars = gts[b].to(torch.float64)[m]
-                hit = points_in_boxes(points[points[:, 0] == b, 1:4].to(torch.float64), cars, 0.1).any(0)
-                missed.append(cars), seen.append(cars[hit]), unseen.append(cars[~hit])
-                fps.append(dets[f])
+            missed, fps = error_split(detections, gts, vans, detector.post_cfg["score_threshold"])
+            hits = [points_in_boxes(points[points[:, 0] == b, 1:4].to(torch.float64), cars, 0.1).any(0) for b, cars in enumerate(missed)]
+            seen = [cars[hit] for cars, hit in zip(missed, hits)]
+            unseen = [cars[~hit] for cars, hit in zip(missed, hits)]
             errors = [torch.cat((m, f)) for m, f in zip(missed, fps)]  # the head's target (error_map.error_boxes)
-            for key, boxes in (("error", errors), ("missed", missed), ("seen", seen), ("unseen", unseen)):
+            for key, boxes in (("error", errors), ("missed", missed), ("seen", seen), ("unseen", unseen), ("fp", fps)):
                 out[key].append(error_target_map(boxes, detector.anchors))
-            out["fp"].append(error_target_map(fps, detector.anchors))
             out["head"].append(error_probability_map(outputs))
             out["entropy"].append(entropy_map(outputs["cls_logits"]))
     return {k: torch.cat(v).flatten() if k in ("head", "entropy") else torch.cat(v).flatten().bool() for k, v in out.items()}

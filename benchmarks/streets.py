@@ -349,28 +349,23 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             jobs += [("schedule_long_vkitti", "lc_active.train", [*schedule, "trainer.max_steps=4500", "eval_curtains=3"], None)]
             # issue 23, the first curtain's aim: the schedule with an error head (lc_active/error_map.py) that learns the
             # error oracle's map from the detector's own detections; the detector is the schedule's (the head reads
-            # detached features). Each model is tested three ways, paired: the DP on its entropy (the run's own sweep),
-            # the DP on the head's map (utility=errors, no ground truth read), and the error oracle (the bound)
-            for seed in range(5):
-                name = "errhead_schedule_vkitti" + (f"_s{seed}" if seed else "")
-                # tested as the schedule's models were (the schedule experiment would also set the oracle's settings)
-                test = ["+experiment=synthetic_3curtains", r, "model.error_head=true", *_tested(_last(name))]
-                jobs += [(name, "lc_active.train", ["+experiment=synthetic_gt_schedule_errors", r, f"seed={seed}",
-                                                    "eval_curtains=3"], None),
-                         (f"learned_{name}", "lc_active.evaluate", [*test, "utility=errors"], name),
-                         (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
-                if seed == 0:  # where the error oracle's gain lies: its curtains on the missed cars only, on the FPs only
-                    jobs += [(f"errors_missedonly_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors", "planner.fp_weight=0"], name),
-                             (f"errors_fponly_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors", "planner.missed_weight=0"], name)]
-            # the same with the head's map also in training (utility=errors: the schedule's DP curtains aim at the predicted
-            # errors, as at test), tested with it (its own sweep), with the entropy DP and with the error oracle
-            for seed in range(5):
-                name = "errtrain_schedule_vkitti" + (f"_s{seed}" if seed else "")
-                test = ["+experiment=synthetic_3curtains", r, "model.error_head=true", *_tested(_last(name))]
-                jobs += [(name, "lc_active.train", ["+experiment=synthetic_gt_schedule_errors", r, "utility=errors",
-                                                    f"seed={seed}", "eval_curtains=3"], None),
-                         (f"entropy_{name}", "lc_active.evaluate", test, name),
-                         (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
+            # detached features). errhead: trained on the entropy's curtains, tested paired with the DP on its entropy
+            # (the run's own sweep), the DP on the head's map (utility=errors, no ground truth read) and the error oracle
+            # (the bound); errtrain: the head's map also in training (its own sweep), tested with the entropy DP and the
+            # error oracle. Tested as the schedule's models were (the schedule experiment would also set the oracle's
+            # settings)
+            oracle_errors = ["planner=oracle_errors"]
+            for family, trained, tests in (("errhead", [], (("learned", ["utility=errors"]), ("errors", oracle_errors))),
+                                           ("errtrain", ["utility=errors"], (("entropy", []), ("errors", oracle_errors)))):
+                for seed in range(5):
+                    name = f"{family}_schedule_vkitti" + (f"_s{seed}" if seed else "")
+                    test = ["+experiment=synthetic_3curtains", r, "model.error_head=true", *_tested(_last(name))]
+                    jobs += [(name, "lc_active.train", ["+experiment=synthetic_gt_schedule_errors", r, *trained, f"seed={seed}",
+                                                        "eval_curtains=3"], None)]
+                    jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [*test, *extra], name) for prefix, extra in tests]
+                    if family == "errhead" and seed == 0:  # where the error oracle's gain lies: on missed cars, on FPs
+                        jobs += [(f"errors_{kind}_{name}", "lc_active.evaluate", [*test, *oracle_errors, f"planner.{weight}=0"], name)
+                                 for kind, weight in (("missedonly", "fp_weight"), ("fponly", "missed_weight"))]
             # issue 21, one change against the main job: box residuals and direction trained only on the positives of
             # cars the input cloud has a point on (model.regress_min_points=1; 57 % of the positives sit on cars without
             # one, results/streets.md section 9), five seeds, on the held-out and the unseen world (against dp3_s<seed>)

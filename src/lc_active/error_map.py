@@ -27,16 +27,17 @@ import torch.nn.functional as F
 from lc_active.geometry.boxes import points_in_boxes
 from lc_active.planning.oracle import detection_errors
 
-__all__ = ["error_boxes", "error_target_map", "error_loss", "error_probability_map"]
+__all__ = ["error_split", "error_boxes", "error_target_map", "error_loss", "error_probability_map"]
 
 #: Growth (m) of every error footprint: half the CPU preset's 0.64 m anchor spacing, so that a footprint covers the
 #: cells its outline crosses, not only those whose centres it holds.
 FOOTPRINT_MARGIN_M = 0.32
 
 
-def error_boxes(detections: Sequence[dict], gt_boxes: Sequence[torch.Tensor], neutral_boxes: Sequence[torch.Tensor] | None = None,
-                score_threshold: float = 0.3, match_iou: float = 0.7) -> list[torch.Tensor]:
-    """Per sample, the ego boxes (M_b, 7) of the detector's errors: the missed GT cars, then the false positives.
+def error_split(detections: Sequence[dict], gt_boxes: Sequence[torch.Tensor], neutral_boxes: Sequence[torch.Tensor] | None = None,
+                score_threshold: float = 0.3, match_iou: float = 0.7) -> tuple[list[torch.Tensor], list[torch.Tensor]]:
+    """Per sample, the detector's errors as float64 ego boxes: ``(missed, false_positives)``, B tensors (G_b, 7) of the
+    missed GT cars and B tensors (F_b, 7) of the false-positive detections.
 
     Args:
         detections: B dicts with ``boxes`` (D, 7) ego and ``scores`` (D,) (``SECOND.predict``).
@@ -47,14 +48,23 @@ def error_boxes(detections: Sequence[dict], gt_boxes: Sequence[torch.Tensor], ne
     """
     if len(detections) != len(gt_boxes):
         raise ValueError(f"{len(detections)} detection sets for {len(gt_boxes)} GT lists")
-    out = []
+    missed_cars, false_positives = [], []
     for b, det in enumerate(detections):  # a loop over the batch's samples; each is vectorised
         dets = det["boxes"].detach().to(torch.float64).reshape(-1, 7)
         gts = gt_boxes[b].to(dets.device, torch.float64).reshape(-1, 7)
         neutral = None if neutral_boxes is None else neutral_boxes[b]
         missed, fp, _ = detection_errors(dets, det["scores"].detach(), gts, neutral, score_threshold, match_iou, "3d")
-        out.append(torch.cat((gts[missed], dets[fp])))
-    return out
+        missed_cars.append(gts[missed])
+        false_positives.append(dets[fp])
+    return missed_cars, false_positives
+
+
+def error_boxes(detections: Sequence[dict], gt_boxes: Sequence[torch.Tensor], neutral_boxes: Sequence[torch.Tensor] | None = None,
+                score_threshold: float = 0.3, match_iou: float = 0.7) -> list[torch.Tensor]:
+    """Per sample, the ego boxes (M_b, 7) of the detector's errors: the missed GT cars, then the false positives
+    (:func:`error_split`, same arguments)."""
+    missed, fps = error_split(detections, gt_boxes, neutral_boxes, score_threshold, match_iou)
+    return [torch.cat(pair) for pair in zip(missed, fps)]
 
 
 def error_target_map(boxes: Sequence[torch.Tensor], anchors: torch.Tensor, margin_m: float = FOOTPRINT_MARGIN_M) -> torch.Tensor:

@@ -44,3 +44,13 @@ def test_welch_compares_two_families_of_models(tmp_path):
                                                                check=True).stdout.splitlines()]  # fmt: skip
     assert "1 R11 12.0 [9.5, 14.5] 10.0 [7.5, 12.5] 2.0 [2.0, 2.0]" in paired
     assert "1 R11 12.0 [9.5, 14.5] 10.0 [7.5, 12.5] 2.0 [-0.3, 4.3]" in welch
+
+
+def test_seed_values_read_one_metric_of_each_seeds_sweep_in_the_seeds_order(tmp_path):
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from claims_stats import seed_values
+
+    for seed, r11 in ((0, [5.0, 7.0]), (3, [6.0, 9.5])):
+        sweep(tmp_path / f"run_s{seed}", r11, [1.0, 2.0])
+    assert seed_values(str(tmp_path / "run_s{seed}"), [3, 0], 1, f"{KEY}/R11") == [9.5, 7.0]
+    assert seed_values(str(tmp_path / "run_s{seed}"), [0], 0, f"{KEY}/R40") == [1.0]

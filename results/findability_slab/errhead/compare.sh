@@ -28,20 +28,18 @@ python benchmarks/paired_sweeps.py --gain 1 --over 0 --seeds $seeds --a $(s0 $ru
 python - $seeds > $here/targets.txt <<'PY'
 import sys
 sys.path.insert(0, "benchmarks")
-from claims_stats import paired, read_sweep
+from claims_stats import oracle_fraction, paired, seed_values
 seeds = [int(s) for s in sys.argv[1:]]
 runs = "results/streets/runs"
-def family(name, k, metric):
-    return [read_sweep(f"{runs}/{name}_s{s}/sweep_test.csv")[k][metric] for s in seeds]
 for metric in ("3d/moderate/iou0.5/R11", "3d/moderate/iou0.5/R40"):
     print(f"{metric}, seeds {seeds}; gains over 0 curtains, paired, mean [95 % t-interval]")
     for k in (1, 3):
-        gains = {m: paired(family(m, k, metric), family(m, 0, metric))
-                 for m in ("errhead_schedule_vkitti", "learned_errhead_schedule_vkitti", "errors_errhead_schedule_vkitti")}
-        oracle = gains["errors_errhead_schedule_vkitti"].mean
-        print(f"  after {k}: error oracle {gains['errors_errhead_schedule_vkitti']}; "
-              f"DP on entropy {gains['errhead_schedule_vkitti']} ({100 * gains['errhead_schedule_vkitti'].mean / oracle:.0f} % of it); "
-              f"DP on the head's map {gains['learned_errhead_schedule_vkitti']} ({100 * gains['learned_errhead_schedule_vkitti'].mean / oracle:.0f} %)")
+        entropy, learned, oracle = (paired(seed_values(f"{runs}/{m}_s{{seed}}", seeds, k, metric),
+                                           seed_values(f"{runs}/{m}_s{{seed}}", seeds, 0, metric))
+                                    for m in ("errhead_schedule_vkitti", "learned_errhead_schedule_vkitti", "errors_errhead_schedule_vkitti"))
+        print(f"  after {k}: error oracle {oracle}; "
+              f"DP on entropy {entropy} ({100 * oracle_fraction(entropy.mean, oracle.mean):.0f} % of it); "
+              f"DP on the head's map {learned} ({100 * oracle_fraction(learned.mean, oracle.mean):.0f} %)")
 PY
 for s in $seeds; do
   f=$here/headprobe_s$s.txt

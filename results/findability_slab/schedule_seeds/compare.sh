@@ -22,19 +22,17 @@ python benchmarks/paired_sweeps.py --gain 1 --over 0 --seeds $seeds --a $(s0 $ru
 python - $seeds > $here/targets.txt <<'PY'
 import sys
 sys.path.insert(0, "benchmarks")
-from claims_stats import paired, read_sweep, t_interval, welch
+from claims_stats import oracle_fraction, paired, seed_values, t_interval, welch
 seeds = [int(s) for s in sys.argv[1:]]
-def family(folder, k, metric, seeds=seeds):
-    return [read_sweep(f"{folder.format(seed=s)}/sweep_test.csv")[k][metric] for s in seeds]
 runs, sb_only = "results/streets/runs", "results/claims_v3/runs/sb_only_s{seed}"
 for metric in ("3d/moderate/iou0.5/R11", "3d/moderate/iou0.5/R40"):
-    sb = family(sb_only, 0, metric, range(5))
+    sb = seed_values(sb_only, range(5), 0, metric)
     print(f"{metric}, schedule seeds {seeds}; mean [95 % t-interval]")
     print(f"  single-beam-only at 0 curtains (claims_v3 sb_only, 5 seeds): {t_interval(sb)}")
-    print(f"  schedule after 1 DP curtain - single-beam-only at 0 (Welch): {welch(family(runs + '/dp_schedule_vkitti_s{seed}', 1, metric), sb)}")
+    print(f"  schedule after 1 DP curtain - single-beam-only at 0 (Welch): {welch(seed_values(runs + '/dp_schedule_vkitti_s{seed}', seeds, 1, metric), sb)}")
     for k in (1, 3):
-        dp, err = (paired(family(f"{runs}/{m}_s{{seed}}", k, metric), family(f"{runs}/{m}_s{{seed}}", 0, metric))
+        dp, err = (paired(seed_values(f"{runs}/{m}_s{{seed}}", seeds, k, metric), seed_values(f"{runs}/{m}_s{{seed}}", seeds, 0, metric))
                    for m in ("dp_schedule_vkitti", "errors_schedule_vkitti"))
-        print(f"  after {k}: DP gain {dp}, error-oracle gain {err}, DP's share {100 * dp.mean / err.mean:.0f} %")
+        print(f"  after {k}: DP gain {dp}, error-oracle gain {err}, DP's share {100 * oracle_fraction(dp.mean, err.mean):.0f} %")
 PY
 tail -n +1 $here/targets.txt $here/dp_vs_dp3.txt $here/dp_vs_mixed.txt $here/memory_vs_memory_dp3.txt $here/unseen_memory_vs_unseen_dp3.txt $here/unseen_memory_vs_unseen_memory_mixed.txt $here/errors_vs_dp.txt
