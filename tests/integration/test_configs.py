@@ -78,3 +78,16 @@ def test_error_oracle_planner_composes_and_instantiates(compose, tmp_path):
     oracle = compose(["+experiment=synthetic_3curtains", "planner=oracle"], tmp_path).planner
     for key in ("n_nodes", "r_min", "r_max", "hit_model", "intensity_threshold", "max_height_m", "margin_m", "classes"):
         assert cfg.planner[key] == oracle[key], key
+
+
+def test_the_two_process_main_job_is_the_main_job_with_the_same_global_batch_and_twice_the_steps(compose, tmp_path):
+    main = OmegaConf.to_container(compose(["+experiment=synthetic_3curtains"], tmp_path), resolve=True)
+    two = OmegaConf.to_container(compose(["+experiment=synthetic_3curtains_2cpu"], tmp_path), resolve=True)
+    assert (two["trainer"]["strategy"], two["trainer"]["devices"], two["trainer"]["accelerator"]) == ("ddp", 2, "cpu")
+    assert two["data"]["batch_size"] * two["trainer"]["devices"] == main["data"]["batch_size"] * main["trainer"]["devices"]
+    assert two["trainer"]["max_steps"] == 2 * main["trainer"]["max_steps"]
+    for group in ("model", "planner", "curtain", "lidar", "sensor", "relief"):
+        assert two[group] == main[group], group
+    rest = lambda cfg: {k: v for k, v in cfg.items() if k not in ("trainer", "data", "task_name", "paths", "hydra")}
+    assert rest(two) == rest(main)
+    assert {k: v for k, v in two["data"].items() if k != "batch_size"} == {k: v for k, v in main["data"].items() if k != "batch_size"}
