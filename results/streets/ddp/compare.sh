@@ -4,7 +4,7 @@
 # results/claims_v3/runs/dp3_s<seed>) and the main job at 4500 steps (long_frozen_vkitti[_s<seed>]), every seed done
 # of each, on the held-out test world and the unseen world (unseen_<run>), 3D AP@0.5 moderate after 0 / 1 / 3 DP
 # curtains, mean [95 % t-interval]; the retention (unseen / test at 0 curtains, per seed); the error oracle's gain
-# on the two-process models (errors_<run>) and the DP's share of it; differences by Welch (compare.txt).
+# on the two-process models (errors_<run>) and the DP's curtain against it (paired); differences by Welch (compare.txt).
 cd "$(dirname "$0")/../../.." && here=results/streets/ddp
 python - > $here/compare.txt <<'PY'
 import sys
@@ -40,7 +40,7 @@ for metric in ("R11", "R40"):
         v["unseen: one curtain adds"] = [f[2][1][key] - f[2][0][key] for f in fam]
         if fam and len(fam[0]) > 3:
             v["test: error oracle adds"] = [f[3][1][key] - f[3][0][key] for f in fam]
-            v["DP share of it (%)"] = [100 * (f[1][1][key] - f[1][0][key]) / (f[3][1][key] - f[3][0][key]) for f in fam]
+            v["test: DP - errors at k=1"] = [f[1][1][key] - f[3][1][key] for f in fam]  # paired: the same models
         values[name] = v
         print(f"  {name} (seeds {[f[0] for f in fam]})")
         if not fam:
