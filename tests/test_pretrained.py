@@ -47,10 +47,12 @@ def test_compatibility_check_names_what_differs(compose, tmp_path):
     pretrained.check_compatible(record, compose(["+experiment=synthetic_3curtains"], tmp_path))
     with pytest.raises(ValueError, match=r"model\.rpn_filters: checkpoint 32, config 64"):
         pretrained.check_compatible(record, compose(["+experiment=synthetic_3curtains", "model.rpn_filters=64"], tmp_path))
-    # a setting added after the model was recorded is read at the value it was trained with (SECOND's matching)
-    assert "matching" not in record["config"]["model"]
+    # a setting added after a model was recorded is read at the value it was trained with (SECOND's matching)
+    older = copy.deepcopy(record)
+    del older["config"]["model"]["matching"]
+    pretrained.check_compatible(older, compose(["+experiment=synthetic_3curtains"], tmp_path))
     with pytest.raises(ValueError, match=r"model\.matching: checkpoint 'nearest_bev', config 'rotated'"):
-        pretrained.check_compatible(record, compose(["+experiment=synthetic_3curtains", "model=second_cpu_headings"], tmp_path))
+        pretrained.check_compatible(older, compose(["+experiment=synthetic_3curtains", "model=second_cpu_headings"], tmp_path))
 
 
 def test_weights_that_do_not_fit_the_code_fail_with_the_fix(tmp_path):
