@@ -1,0 +1,8 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- planner=oracle
+- planner.oracle_fraction=1.0
+- oracle_final_fraction=0.0
+- +planner@planner.fallback=greedy_minvel
+- seed=3
+- eval_curtains=3
