@@ -376,7 +376,7 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r,
                                                                    *_tested(_last(name)), "model.regress_min_points=1"], name)]
             # issues 21 and 23: the main job on both cores (trainer=ddp_cpu: two one-thread processes of one cloud each,
-            # the same global batch of 2) with twice its steps, in about its wall-clock; five seeds against the main
+            # the same global batch of 2) with twice its steps; five seeds against the main
             # job's (results/claims_v3/runs/dp3_s<seed>). Run alone (--jobs 1): each training takes both cores
             for seed in range(5):
                 name = "ddp2_vkitti" + (f"_s{seed}" if seed else "")

@@ -86,8 +86,6 @@ def test_the_two_process_main_job_is_the_main_job_with_the_same_global_batch_and
     assert (two["trainer"]["strategy"], two["trainer"]["devices"], two["trainer"]["accelerator"]) == ("ddp", 2, "cpu")
     assert two["data"]["batch_size"] * two["trainer"]["devices"] == main["data"]["batch_size"] * main["trainer"]["devices"]
     assert two["trainer"]["max_steps"] == 2 * main["trainer"]["max_steps"]
-    for group in ("model", "planner", "curtain", "lidar", "sensor", "relief"):
-        assert two[group] == main[group], group
     rest = lambda cfg: {k: v for k, v in cfg.items() if k not in ("trainer", "data", "task_name", "paths", "hydra")}
     assert rest(two) == rest(main)
     assert {k: v for k, v in two["data"].items() if k != "batch_size"} == {k: v for k, v in main["data"].items() if k != "batch_size"}
