@@ -23,6 +23,18 @@ def seed_values(pattern: str, seeds, curtains: int, metric: str) -> list[float]:
     return [read_sweep(Path(pattern.format(seed=s)) / "sweep_test.csv")[curtains][metric] for s in seeds]
 
 
+def world_rows(test: list[list[dict[str, float]]], unseen: list[list[dict[str, float]]], key: str) -> dict[str, list[float]]:
+    """Per-seed values of one metric ``key`` for models tested on two worlds: ``test`` and ``unseen`` hold each seed's
+    sweep (:func:`read_sweep`) on the held-out and on the unseen world, in the same seed order. Rows: AP after 0 / 1 /
+    3 curtains on each world, the retention (unseen / test at 0 curtains, %) and the gain of one curtain on each."""
+    rows = {f"test k={k}": [t[k][key] for t in test] for k in (0, 1, 3)}
+    rows.update({f"unseen k={k}": [u[k][key] for u in unseen] for k in (0, 1, 3)})
+    rows["retention at 0 (%)"] = [100 * u[0][key] / t[0][key] for t, u in zip(test, unseen)]
+    rows["test: one curtain adds"] = [t[1][key] - t[0][key] for t in test]
+    rows["unseen: one curtain adds"] = [u[1][key] - u[0][key] for u in unseen]
+    return rows
+
+
 def mean_std(values: list[float]) -> tuple[float, float | None]:
     """Mean and sample standard deviation (``None`` for a single value: unknown)."""
     m = sum(values) / len(values)

@@ -380,11 +380,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # job's (results/claims_v3/runs/dp3_s<seed>). Run alone (--jobs 1): each training takes both cores
             for seed in range(5):
                 name = "ddp2_vkitti" + (f"_s{seed}" if seed else "")
-                test = ["+experiment=synthetic_3curtains", r, *_tested(_last(name))]
+                tested = [r, *_tested(_last(name))]
                 jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "trainer=ddp_cpu", "data.batch_size=1",
                                                     "trainer.max_steps=3000", f"seed={seed}", "eval_curtains=3"], None),
-                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", *test[1:]], name),
-                         (f"errors_{name}", "lc_active.evaluate", [*test, "planner=oracle_errors"], name)]
+                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", *tested], name),
+                         (f"errors_{name}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", *tested, "planner=oracle_errors"], name)]
     return jobs
 
 

@@ -54,3 +54,16 @@ def test_seed_values_read_one_metric_of_each_seeds_sweep_in_the_seeds_order(tmp_
         sweep(tmp_path / f"run_s{seed}", r11, [1.0, 2.0])
     assert seed_values(str(tmp_path / "run_s{seed}"), [3, 0], 1, f"{KEY}/R11") == [9.5, 7.0]
     assert seed_values(str(tmp_path / "run_s{seed}"), [0], 0, f"{KEY}/R40") == [1.0]
+
+
+def test_world_rows_give_each_seeds_ap_retention_and_curtain_gain_by_hand():
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from claims_stats import world_rows
+
+    key = f"{KEY}/R11"
+    sweep = lambda *ap: [{key: v} for v in ap]  # AP after 0, 1, 2, 3 curtains
+    rows = world_rows([sweep(20.0, 25.0, 0.0, 26.0), sweep(30.0, 31.0, 0.0, 33.0)],
+                      [sweep(10.0, 12.0, 0.0, 13.0), sweep(24.0, 24.5, 0.0, 25.0)], key)
+    assert rows["test k=3"] == [26.0, 33.0] and rows["unseen k=1"] == [12.0, 24.5]
+    assert rows["retention at 0 (%)"] == [50.0, 80.0]
+    assert rows["test: one curtain adds"] == [5.0, 1.0] and rows["unseen: one curtain adds"] == [2.0, 0.5]

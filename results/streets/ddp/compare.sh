@@ -10,7 +10,7 @@ python - > $here/compare.txt <<'PY'
 import sys
 from pathlib import Path
 sys.path.insert(0, "benchmarks")
-from claims_stats import read_sweep, t_interval, welch
+from claims_stats import read_sweep, t_interval, welch, world_rows
 runs, claims = Path("results/streets/runs"), Path("results/claims_v3/runs")
 def family(test_dir, unseen_dir, errors_dir=None):
     out = []
@@ -32,12 +32,8 @@ for metric in ("R11", "R40"):
     print(f"\n{metric}")
     values = {}
     for name, fam in families.items():
-        v = {f"test k={k}": [f[1][k][key] for f in fam] for k in (0, 1, 3)}
-        v.update({f"unseen k={k}": [f[2][k][key] for f in fam] for k in (0, 1, 3)})
-        v["retention at 0 (%)"] = [100 * f[2][0][key] / f[1][0][key] for f in fam]
-        v["test: one curtain adds"] = [f[1][1][key] - f[1][0][key] for f in fam]
+        v = world_rows([f[1] for f in fam], [f[2] for f in fam], key)
         v["test: three over one"] = [f[1][3][key] - f[1][1][key] for f in fam]
-        v["unseen: one curtain adds"] = [f[2][1][key] - f[2][0][key] for f in fam]
         if fam and len(fam[0]) > 3:
             v["test: error oracle adds"] = [f[3][1][key] - f[3][0][key] for f in fam]
             v["test: DP - errors at k=1"] = [f[1][1][key] - f[3][1][key] for f in fam]  # paired: the same models

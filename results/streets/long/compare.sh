@@ -8,7 +8,7 @@ python - > $here/compare.txt <<'PY'
 import sys
 from pathlib import Path
 sys.path.insert(0, "benchmarks")
-from claims_stats import read_sweep, t_interval, welch
+from claims_stats import read_sweep, t_interval, welch, world_rows
 runs = Path("results/streets/runs")
 def family(name):
     out = []
@@ -25,11 +25,7 @@ for metric in ("R11", "R40"):
     print(f"\n{metric}")
     values = {}
     for name, fam in families.items():
-        v = {f"test k={k}": [t[k][key] for _, t, _ in fam] for k in (0, 1, 3)}
-        v.update({f"unseen k={k}": [u[k][key] for _, _, u in fam] for k in (0, 1, 3)})
-        v["retention at 0 (%)"] = [100 * u[0][key] / t[0][key] for _, t, u in fam]
-        v["test: one curtain adds"] = [t[1][key] - t[0][key] for _, t, _ in fam]
-        v["unseen: one curtain adds"] = [u[1][key] - u[0][key] for _, _, u in fam]
+        v = world_rows([t for _, t, _ in fam], [u for _, _, u in fam], key)
         values[name] = v
         print(f"  {name} (seeds {[s for s, _, _ in fam]})")
         for row, vals in v.items():
