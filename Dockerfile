@@ -57,8 +57,9 @@ RUN apt-get update \
 RUN python -m venv "$VIRTUAL_ENV" \
     && pip install --no-cache-dir "torch==${TORCH_VERSION}" --index-url https://download.pytorch.org/whl/cpu \
     && pip install --no-cache-dir "spconv==${SPCONV_VERSION}"
-# the final stage inherits this: the main job on the CPU
-CMD ["python", "-m", "lc_active.train", "+experiment=synthetic_3curtains", "trainer=cpu"]
+# the final stage inherits this: the main job on the CPU (two one-thread DDP processes, as the README's command)
+ENV OMP_NUM_THREADS=1
+CMD ["python", "-m", "lc_active.train", "+experiment=synthetic_3curtains_2cpu"]
 
 # ---------------------------------------------------------------- the package (either base)
 # `base-${VARIANT}` names one of the two stages above, not a registry image, so there is no tag to pin
@@ -85,4 +86,4 @@ ENV WANDB_MODE=offline \
     DATADIR=/data \
     MPLBACKEND=Agg \
     MPLCONFIGDIR=/tmp/matplotlib
-# CMD comes from the base stage: `... +experiment=synthetic_3curtains trainer=gpu` (cuda) or `trainer=cpu` (cpu)
+# CMD comes from the base stage: `... +experiment=synthetic_3curtains trainer=gpu` (cuda) or `+experiment=synthetic_3curtains_2cpu` (cpu)

@@ -385,6 +385,17 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                                                     "trainer.max_steps=3000", f"seed={seed}", "eval_curtains=3"], None),
                          (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", *tested], name),
                          (f"errors_{name}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", *tested, "planner=oracle_errors"], name)]
+            # issue 23, one change against ddp2_vkitti: the schedule from ground-truth to DP training curtains (as
+            # schedule_vkitti above) on the two-process job; tested with DP (the schedule's last share is 0), DP + memory,
+            # the error oracle and on the unseen world. Run alone (--jobs 1)
+            for seed in range(5):
+                name = "schedule2_vkitti" + (f"_s{seed}" if seed else "")
+                tested = [r, *_tested(_last(name))]
+                jobs += [(name, "lc_active.train", [*schedule, "trainer=ddp_cpu", "data.batch_size=1", "trainer.max_steps=3000",
+                                                    f"seed={seed}", "eval_curtains=3"], None),
+                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", *tested], name),
+                         (f"memory_{name}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", *tested, "curtain_memory=true"], name),
+                         (f"errors_{name}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", *tested, "planner=oracle_errors"], name)]
     return jobs
 
 
