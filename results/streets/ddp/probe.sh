@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# Where the two-process main job's curtain gain comes from (ddp2_vkitti[_s<seed>], every seed done; evaluation only,
+# Where the two-process main job's curtain gain comes from (ddp2_vkitti[_s<seed>] and the schedule on two processes,
+# schedule2_vkitti[_s<seed>], every seed done; evaluation only,
 # resumable): one curtain of DP and of the error oracle on the 200 held-out test frames, 3D AP@0.5 moderate on the
 # cars the single beam saw / missed, near / far, aligned / oblique (diag_s<seed>.txt); and for seed 0 what a curtain
 # does to the cars it reaches (benchmarks/evidence.py, 60 frames, DP and ground-truth curtains:
 # results/streets/evidence/ddp2_vkitti_{dp,oracle}.txt).
 cd "$(dirname "$0")/../../.." && export OMP_NUM_THREADS=1 WANDB_MODE=disabled
 here=results/streets/ddp
-for s in 0 1 2 3 4; do
-  run=results/streets/runs/ddp2_vkitti$([ $s = 0 ] || echo _s$s)
-  out=$here/diag_s$s.txt
-  [ -s $run/sweep_test.csv ] && [ ! -s $out ] || continue
-  python benchmarks/curtain_diagnostics.py --ckpt $run/checkpoints/last.ckpt --frames 200 --curtains 1 \
-    --planners dp oracle_errors > $out.part 2> $out.log && mv $out.part $out && rm $out.log
+# the same probe of the schedule on two processes (schedule2_vkitti[_s<seed>]) goes to results/streets/schedule2/
+for family in ddp2_vkitti:$here schedule2_vkitti:results/streets/schedule2; do
+  for s in 0 1 2 3 4; do
+    run=results/streets/runs/${family%%:*}$([ $s = 0 ] || echo _s$s)
+    out=${family#*:}/diag_s$s.txt
+    [ -s $run/sweep_test.csv ] && [ ! -s $out ] || continue
+    python benchmarks/curtain_diagnostics.py --ckpt $run/checkpoints/last.ckpt --frames 200 --curtains 1 \
+      --planners dp oracle_errors > $out.part 2> $out.log && mv $out.part $out && rm $out.log
+  done
 done
 for planner in dp oracle; do
   out=results/streets/evidence/ddp2_vkitti_$planner.txt
@@ -40,5 +44,6 @@ def summary(label, files):
         print(f"{planner:<15}{cars:<9}{cell(before):<28}{cell(after):<28}{cell([b - a for a, b in v])}")
 print("3D AP@0.5 moderate R11, 200 held-out test frames, one curtain of each planner, mean [95 % t-interval] over seeds")
 summary("main job, 3000 steps, 2 processes", sorted(Path("results/streets/ddp").glob("diag_s[0-9].txt")))
+summary("schedule, 3000 steps, 2 processes", sorted(Path("results/streets/schedule2").glob("diag_s[0-9].txt")))
 summary("main job, 1500 steps, 1 process", sorted(Path("results/streets/headings").glob("dp3_s[0-9]_test.txt")))
 PY

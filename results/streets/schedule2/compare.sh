@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Issue 23, one change against the two-process main job (ddp2_vkitti[_s<seed>]): the schedule from ground-truth to
+# DP training curtains (schedule2_vkitti[_s<seed>]: planner=oracle, oracle_fraction 1 -> 0 over the 3000 steps), and
+# the same schedule on one process at 1500 steps (schedule_vkitti[_s<seed>], results/findability.md), every seed done
+# of each. 3D AP@0.5 moderate on the held-out test world after 0 / 1 / 3 DP curtains, with curtain memory, with the
+# error oracle's curtains, and on the unseen world; mean [95 % t-interval] over seeds; differences by Welch
+# (compare.txt). The one-process schedule's unseen runs used curtain memory, so its unseen rows are left out.
+cd "$(dirname "$0")/../../.." && here=results/streets/schedule2
+python - > $here/compare.txt <<'PY'
+import sys
+from pathlib import Path
+sys.path.insert(0, "benchmarks")
+from claims_stats import read_sweep, t_interval, welch
+runs = Path("results/streets/runs")
+suffix = lambda s: f"_s{s}" if s else ""
+def family(dirs):
+    """{seed: {role: sweep}} for the seeds whose runs of every role are done; dirs: role -> (seed -> run name)."""
+    out = {}
+    for s in range(5):
+        paths = {role: runs / name(s) / "sweep_test.csv" for role, name in dirs.items()}
+        if all(p.is_file() for p in paths.values()):
+            out[s] = {role: read_sweep(p) for role, p in paths.items()}
+    return out
+families = {
+    "main job, 2 processes, 3000 steps (ddp2)": family({"dp": lambda s: f"ddp2_vkitti{suffix(s)}",
+                                                       "errors": lambda s: f"errors_ddp2_vkitti{suffix(s)}",
+                                                       "unseen": lambda s: f"unseen_ddp2_vkitti{suffix(s)}"}),
+    "schedule, 2 processes, 3000 steps (schedule2)": family({"dp": lambda s: f"schedule2_vkitti{suffix(s)}",
+                                                            "errors": lambda s: f"errors_schedule2_vkitti{suffix(s)}",
+                                                            "memory": lambda s: f"memory_schedule2_vkitti{suffix(s)}",
+                                                            "unseen": lambda s: f"unseen_schedule2_vkitti{suffix(s)}"}),
+    "schedule, 1 process, 1500 steps (schedule)": family({"dp": lambda s: f"dp_schedule_vkitti{suffix(s)}",
+                                                         "errors": lambda s: f"errors_schedule_vkitti{suffix(s)}",
+                                                         "memory": lambda s: f"memory_schedule_vkitti{suffix(s)}"}),
+}
+def rows(fam, key):
+    r = {}
+    get = lambda role, k: [f[role][k][key] for f in fam.values()]
+    for k in (0, 1, 3):
+        r[f"test k={k}"] = get("dp", k)
+    r["one curtain adds"] = [b - a for a, b in zip(get("dp", 0), get("dp", 1))]
+    r["three over one"] = [b - a for a, b in zip(get("dp", 1), get("dp", 3))]
+    r["error oracle adds (k=1)"] = [b - a for a, b in zip(get("errors", 0), get("errors", 1))]
+    r["DP - error oracle (k=1)"] = [a - b for a, b in zip(get("dp", 1), get("errors", 1))]
+    if all("memory" in f for f in fam.values()):
+        r["memory: test k=3"] = get("memory", 3)
+        r["memory: three over one"] = [b - a for a, b in zip(get("memory", 1), get("memory", 3))]
+    if all("unseen" in f for f in fam.values()):
+        r["unseen k=0"], r["unseen k=1"] = get("unseen", 0), get("unseen", 1)
+        r["retention at 0 (%)"] = [100 * u / t for u, t in zip(get("unseen", 0), get("dp", 0))]
+    return r
+fmt = lambda v: str(t_interval(v)) if len(v) > 1 else f"{v[0]:.1f} (one seed)"
+print("3D AP@0.5 moderate, mean [95 % t-interval] over seeds; differences: Welch")
+for metric in ("R11", "R40"):
+    key = f"3d/moderate/iou0.5/{metric}"
+    print(f"\n{metric}")
+    values = {name: rows(fam, key) for name, fam in families.items() if fam}
+    for name, v in values.items():
+        print(f"  {name} (seeds {list(families[name])})")
+        for row, vals in v.items():
+            print(f"    {row:<26}{fmt(vals):<22}per seed: {' / '.join(f'{x:.1f}' for x in vals)}")
+    new = "schedule, 2 processes, 3000 steps (schedule2)"
+    for base in [n for n in values if n != new]:
+        if new not in values:
+            break
+        print(f"  schedule2 - {base}")
+        for row in values[new]:
+            a, b = values[base].get(row, []), values[new][row]
+            print(f"    {row:<26}{welch(b, a) if len(a) > 1 and len(b) > 1 else 'n/a (fewer than two seeds)'}")
+PY
+cat $here/compare.txt
