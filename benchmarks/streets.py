@@ -376,26 +376,22 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", r,
                                                                    *_tested(_last(name)), "model.regress_min_points=1"], name)]
             # issues 21 and 23: the main job on both cores (trainer=ddp_cpu: two one-thread processes of one cloud each,
-            # the same global batch of 2) with twice its steps; five seeds against the main
-            # job's (results/claims_v3/runs/dp3_s<seed>). Run alone (--jobs 1): each training takes both cores
-            for seed in range(5):
-                name = "ddp2_vkitti" + (f"_s{seed}" if seed else "")
-                tested = [r, *_tested(_last(name))]
-                jobs += [(name, "lc_active.train", ["+experiment=synthetic_3curtains", r, "trainer=ddp_cpu", "data.batch_size=1",
-                                                    "trainer.max_steps=3000", f"seed={seed}", "eval_curtains=3"], None),
-                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", *tested], name),
-                         (f"errors_{name}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", *tested, "planner=oracle_errors"], name)]
-            # issue 23, one change against ddp2_vkitti: the schedule from ground-truth to DP training curtains (as
-            # schedule_vkitti above) on the two-process job; tested with DP (the schedule's last share is 0), DP + memory,
-            # the error oracle and on the unseen world. Run alone (--jobs 1)
-            for seed in range(5):
-                name = "schedule2_vkitti" + (f"_s{seed}" if seed else "")
-                tested = [r, *_tested(_last(name))]
-                jobs += [(name, "lc_active.train", [*schedule, "trainer=ddp_cpu", "data.batch_size=1", "trainer.max_steps=3000",
-                                                    f"seed={seed}", "eval_curtains=3"], None),
-                         (f"unseen_{name}", "lc_active.evaluate", ["+experiment=synthetic_unseen_world", *tested], name),
-                         (f"memory_{name}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", *tested, "curtain_memory=true"], name),
-                         (f"errors_{name}", "lc_active.evaluate", ["+experiment=synthetic_3curtains", *tested, "planner=oracle_errors"], name)]
+            # the same global batch of 2) with twice its steps; five seeds against the main job's
+            # (results/claims_v3/runs/dp3_s<seed>). Then issue 23, one change against it: the schedule from ground-truth
+            # to DP training curtains (as schedule_vkitti above; tested with DP, the schedule's last share being 0, and
+            # with DP + memory). Each tested on the unseen world and with the error oracle. Run alone (--jobs 1): each
+            # training takes both cores
+            two_processes = ["trainer=ddp_cpu", "data.batch_size=1", "trainer.max_steps=3000"]
+            unseen = ("unseen", "+experiment=synthetic_unseen_world", [])
+            memory = ("memory", "+experiment=synthetic_3curtains", ["curtain_memory=true"])
+            errors = ("errors", "+experiment=synthetic_3curtains", ["planner=oracle_errors"])
+            for family, trained, tests in (("ddp2_vkitti", ["+experiment=synthetic_3curtains", r], (unseen, errors)),
+                                           ("schedule2_vkitti", schedule, (unseen, memory, errors))):
+                for seed in range(5):
+                    name = family + (f"_s{seed}" if seed else "")
+                    jobs += [(name, "lc_active.train", [*trained, *two_processes, f"seed={seed}", "eval_curtains=3"], None)]
+                    jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [experiment, r, *_tested(_last(name)), *extra], name)
+                             for prefix, experiment, extra in tests]
     return jobs
 
 

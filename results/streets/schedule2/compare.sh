@@ -10,7 +10,7 @@ python - > $here/compare.txt <<'PY'
 import sys
 from pathlib import Path
 sys.path.insert(0, "benchmarks")
-from claims_stats import read_sweep, t_interval, welch
+from claims_stats import read_sweep, t_interval, welch, world_rows
 runs = Path("results/streets/runs")
 suffix = lambda s: f"_s{s}" if s else ""
 def family(dirs):
@@ -46,8 +46,8 @@ def rows(fam, key):
         r["memory: test k=3"] = get("memory", 3)
         r["memory: three over one"] = [b - a for a, b in zip(get("memory", 1), get("memory", 3))]
     if all("unseen" in f for f in fam.values()):
-        r["unseen k=0"], r["unseen k=1"] = get("unseen", 0), get("unseen", 1)
-        r["retention at 0 (%)"] = [100 * u / t for u, t in zip(get("unseen", 0), get("dp", 0))]
+        both = world_rows([f["dp"] for f in fam.values()], [f["unseen"] for f in fam.values()], key)
+        r.update({row: both[row] for row in ("unseen k=0", "unseen k=1", "retention at 0 (%)")})
     return r
 fmt = lambda v: str(t_interval(v)) if len(v) > 1 else f"{v[0]:.1f} (one seed)"
 print("3D AP@0.5 moderate, mean [95 % t-interval] over seeds; differences: Welch")
