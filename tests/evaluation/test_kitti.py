@@ -14,6 +14,7 @@ from lc_active.evaluation.kitti import (
     evaluate,
     format_table,
     gt_to_kitti_anno,
+    precision_curve,
     project_boxes_to_image,
 )
 from lc_active.geometry.camera import PinholeCamera
@@ -139,6 +140,46 @@ def test_hand_worked_precision_recall_gives_known_ap11_and_ap_r40():
                 assert res[f"{metric}/{diff}/iou{thr}/R11"] == pytest.approx(7.2 / 11 * 100)
                 assert res[f"{metric}/{diff}/iou{thr}/R40"] == pytest.approx(65.0)
 
+
+
+def test_precision_curve_is_the_hand_worked_curve():
+    # the curve of the hand-worked case above: P = 1 at points 0..20, 0.6 at 21..30, 0 at 31..40
+    curve = precision_curve(*hand_worked_case(), metric="3d", difficulty="easy", iou=0.7)
+    np.testing.assert_allclose(curve, np.r_[np.ones(21), np.full(10, 0.6), np.zeros(10)])
+
+
+def test_one_more_car_found_moves_ap11_by_a_whole_recall_point():
+    # 80 cars, the first n found perfectly, no false positive. 38 found (recall 0.475): thresholds k = 0..19,
+    # AP11 = 5 / 11 (points 0, 4, ..., 16); 39 found (0.4875): the last TP takes point 20 (recall 0.5), so AP11 =
+    # 6 / 11: one car more is +9.09 points of AP11 and +2.5 of AP_R40 (points 1..19 -> 1..20).
+    gts = [anno([car(z=10.0 + f / 4)]) for f in range(80)]
+    def found(n):
+        return [with_scores([car(z=10.0 + f / 4)], [0.9 - 0.001 * f]) if f < n else empty_anno() for f in range(80)]
+    r38, r39 = evaluate(gts, found(38)), evaluate(gts, found(39))
+    assert r38["3d/moderate/iou0.7/R11"] == pytest.approx(5 / 11 * 100)
+    assert r39["3d/moderate/iou0.7/R11"] == pytest.approx(6 / 11 * 100)
+    assert r39["3d/moderate/iou0.7/R40"] - r38["3d/moderate/iou0.7/R40"] == pytest.approx(2.5)
+    np.testing.assert_allclose(precision_curve(gts, found(39), iou=0.7), np.r_[np.ones(21), np.zeros(20)])
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_precision_curve_sums_to_evaluates_aps(seed):
+    gts, dts = random_scene(np.random.default_rng(seed), 30)
+    res = evaluate(gts, dts)
+    for metric, thresholds in (("bbox", (0.7,)), ("bev", (0.7, 0.5)), ("3d", (0.7, 0.5))):
+        for thr in thresholds:
+            for diff in ("easy", "moderate", "hard"):
+                curve = precision_curve(gts, dts, metric=metric, difficulty=diff, iou=thr)
+                assert curve.shape == (41,) and (np.diff(curve) <= 0).all()  # interpolated: never rises
+                assert curve[0::4].sum() / 11 * 100 == pytest.approx(res[f"{metric}/{diff}/iou{thr}/R11"], abs=1e-9)
+                assert curve[1:].sum() / 40 * 100 == pytest.approx(res[f"{metric}/{diff}/iou{thr}/R40"], abs=1e-9)
+
+
+def test_precision_curve_rejects_unknown_settings():
+    gts, dts = hand_worked_case()
+    for kwargs, word in (({"metric": "aos"}, "metric"), ({"iou": 0.6}, "iou 0.6"), ({"cls": "Truck"}, "class")):
+        with pytest.raises(ValueError, match=word):
+            precision_curve(gts, dts, **kwargs)
 
 def lhw_case():
     """80 frames, one easy Car each, l, h, w = 4.0, 1.5, 2.0 m (all different), heading along camera z

@@ -101,6 +101,7 @@ __all__ = [
     "gt_to_kitti_anno",
     "kitti_records",
     "native_pixels",
+    "precision_curve",
     "project_boxes_to_image",
 ]
 
@@ -273,10 +274,16 @@ def _thresholds(tp_scores: np.ndarray, num_gt: int) -> np.ndarray:
     return np.asarray(picked)
 
 
+def _interpolated(curve: np.ndarray) -> np.ndarray:
+    """(41,) a precision-like curve at up to 41 thresholds, interpolated (max over higher recalls), 0 beyond."""
+    p = np.zeros(_N_SAMPLE_PTS)
+    p[: len(curve)] = np.maximum.accumulate(curve[::-1])[::-1]
+    return p
+
+
 def _ap(curve: np.ndarray) -> tuple[float, float]:
     """(AP11, AP_R40) in percent of a precision-like curve at up to 41 thresholds."""
-    p = np.zeros(_N_SAMPLE_PTS)
-    p[: len(curve)] = np.maximum.accumulate(curve[::-1])[::-1]  # interpolate: max over higher recalls
+    p = _interpolated(curve)
     return float(p[0::4].sum() / 11 * 100), float(p[1:].sum() / 40 * 100)
 
 
@@ -313,8 +320,9 @@ def counted_gt(gt_annos: Sequence[Mapping], classes: Sequence[str] = ("Car",)) -
     return out
 
 
-def _eval_metric(ov, pd, pg, gt, dt, gt_frame, dc_hit, thr, difficulty, cls, compute_aos):
-    """AP11, AP_R40 (and AOS versions) of one class, metric, IoU threshold and difficulty."""
+def _eval_metric(ov, pd, pg, gt, dt, gt_frame, dc_hit, thr, difficulty, cls, compute_aos, curve=False):
+    """AP11, AP_R40 (and AOS versions) of one class, metric, IoU threshold and difficulty; with ``curve``
+    the (41,) interpolated precision instead."""
     ign_gt = _gt_ignore(gt, difficulty, cls)
     h_dt = np.abs(dt["bbox"][:, 3] - dt["bbox"][:, 1])
     ign_dt = np.where(h_dt < _MIN_HEIGHT[difficulty], 1, np.where(dt["lname"] == cls, 0, -1))
@@ -349,7 +357,7 @@ def _eval_metric(ov, pd, pg, gt, dt, gt_frame, dc_hit, thr, difficulty, cls, com
     thresholds = _thresholds(score[chosen[tp1]], n_valid)
     T = len(thresholds)
     if T == 0:
-        return (0.0, 0.0), ((0.0, 0.0) if compute_aos else None)
+        return np.zeros(_N_SAMPLE_PTS) if curve else ((0.0, 0.0), ((0.0, 0.0) if compute_aos else None))
 
     # pass 2, all thresholds at once: largest IoU among counted detections, else the first ignored one
     above = score[None, :] >= thresholds[:, None]  # (T, U)
@@ -369,6 +377,8 @@ def _eval_metric(ov, pd, pg, gt, dt, gt_frame, dc_hit, thr, difficulty, cls, com
         taken = assigned[:, where] & (ud[where] == dc_det)[None] if len(ud) else np.zeros((T, len(dc_det)), bool)
         fp -= ((dt["score"][dc_det][None, :] >= thresholds[:, None]) & ~taken).sum(1)
     precision = np.divide(tp, tp + fp, out=np.zeros(T), where=(tp + fp) > 0)
+    if curve:
+        return _interpolated(precision)
     ap = _ap(precision)
     if not compute_aos:
         return ap, None
@@ -377,28 +387,8 @@ def _eval_metric(ov, pd, pg, gt, dt, gt_frame, dc_hit, thr, difficulty, cls, com
     return ap, _ap(np.divide(similarity, tp + fp, out=np.zeros(T), where=(tp + fp) > 0))
 
 
-def evaluate(
-    gt_annos: Sequence[Mapping],
-    dt_annos: Sequence[Mapping],
-    classes: Sequence[str] = ("Car",),
-) -> dict[str, float]:
-    """KITTI-protocol AP of detections against ground truth (see the module docstring for the rules).
-
-    Args:
-        gt_annos: one GT annotation dict per frame (keys ``name, truncated, occluded, alpha, bbox,
-            dimensions, location, rotation_y``; KITTI camera frame, metres, radians, pixels).
-            ``dimensions`` are **l, h, w** (the KITTI tools' in-memory order, not the label file's
-            h, w, l).
-        dt_annos: one detection annotation dict per frame, same frames in the same order (keys
-            ``name, alpha, bbox, dimensions, location, rotation_y, score``).
-        classes: class names to evaluate (case-insensitive): ``Car``, ``Pedestrian`` or ``Cyclist``.
-    Returns:
-        Flat dict of percentages keyed ``"{metric}/{difficulty}/iou{threshold}/{R11|R40}"``, metric in
-        ``bbox, bev, 3d, aos``, difficulty in ``easy, moderate, hard``, e.g. ``"3d/moderate/iou0.5/R11"``
-        (``aos`` at the 2D-box thresholds; only when no detection has alpha = -10; 0 without any detection). With more than one
-        class, every key is prefixed with ``"{Class}/"``.
-    """
-    classes = (classes,) if isinstance(classes, str) else tuple(classes)
+def _prepare(gt_annos, dt_annos, classes: tuple[str, ...]):
+    """Checked inputs and the overlaps of every (detection, GT) pair that can match (see :func:`evaluate`)."""
     gt, n_gt = _flatten(gt_annos, "gt", _GT_KEYS)
     dt, n_dt = _flatten(dt_annos, "dt", _DT_KEYS)
     if len(n_gt) != len(n_dt):
@@ -434,6 +424,32 @@ def evaluate(
     keep = (overlaps["bbox"] > lowest) | (bev > lowest) | (iou3 > lowest)
     pd, pg = pd[keep], pg[keep]
     overlaps = {k: v[keep] for k, v in overlaps.items()}
+    return overlaps, pd, pg, gt, dt, gt_frame, dc_det, dc_ov, compute_aos
+
+
+def evaluate(
+    gt_annos: Sequence[Mapping],
+    dt_annos: Sequence[Mapping],
+    classes: Sequence[str] = ("Car",),
+) -> dict[str, float]:
+    """KITTI-protocol AP of detections against ground truth (see the module docstring for the rules).
+
+    Args:
+        gt_annos: one GT annotation dict per frame (keys ``name, truncated, occluded, alpha, bbox,
+            dimensions, location, rotation_y``; KITTI camera frame, metres, radians, pixels).
+            ``dimensions`` are **l, h, w** (the KITTI tools' in-memory order, not the label file's
+            h, w, l).
+        dt_annos: one detection annotation dict per frame, same frames in the same order (keys
+            ``name, alpha, bbox, dimensions, location, rotation_y, score``).
+        classes: class names to evaluate (case-insensitive): ``Car``, ``Pedestrian`` or ``Cyclist``.
+    Returns:
+        Flat dict of percentages keyed ``"{metric}/{difficulty}/iou{threshold}/{R11|R40}"``, metric in
+        ``bbox, bev, 3d, aos``, difficulty in ``easy, moderate, hard``, e.g. ``"3d/moderate/iou0.5/R11"``
+        (``aos`` at the 2D-box thresholds; only when no detection has alpha = -10; 0 without any detection). With more than one
+        class, every key is prefixed with ``"{Class}/"``.
+    """
+    classes = (classes,) if isinstance(classes, str) else tuple(classes)
+    overlaps, pd, pg, gt, dt, gt_frame, dc_det, dc_ov, compute_aos = _prepare(gt_annos, dt_annos, classes)
 
     results: dict[str, float] = {}
     for cls_name in classes:
@@ -457,6 +473,42 @@ def evaluate(
                         results[f"{prefix}aos/{diff}/iou{thr:g}/R40"] = aos[1]
     return results
 
+
+
+def precision_curve(
+    gt_annos: Sequence[Mapping],
+    dt_annos: Sequence[Mapping],
+    cls: str = "Car",
+    metric: str = "3d",
+    difficulty: str = "moderate",
+    iou: float = 0.5,
+) -> np.ndarray:
+    """The interpolated precision behind one of :func:`evaluate`'s APs, to see where an AP comes from.
+
+    Args:
+        gt_annos, dt_annos: as :func:`evaluate`.
+        cls: class name; metric: ``bbox``, ``bev`` or ``3d``; difficulty: ``easy``, ``moderate`` or ``hard``;
+        iou: one of the class's IoU thresholds for the metric (Car: 0.7, and 0.5 for ``bev`` / ``3d``).
+    Returns:
+        (41,) float64: the interpolated precision (maximum over higher recalls, 0 beyond the last threshold) at
+        sample points 0..40, one per 1/40 of recall (with >= 40 counted GTs). ``curve[0::4].sum() / 11 * 100``
+        is AP11 and ``curve[1:].sum() / 40 * 100`` AP_R40. AP11 samples recall only at 0, 0.1, ..., 1, so when
+        the largest recall reached crosses a tenth, AP11 moves by the precision there over 11.
+    """
+    if metric not in _METRICS or difficulty not in DIFFICULTIES or cls.lower() not in IOU_SETTINGS:
+        raise ValueError(f"unknown metric / difficulty / class {metric!r} / {difficulty!r} / {cls!r}: "
+                         f"choose from {_METRICS}, {DIFFICULTIES}, {sorted(IOU_SETTINGS)}")
+    m = _METRICS.index(metric)
+    allowed = sorted({setting[m] for setting in IOU_SETTINGS[cls.lower()]})
+    if iou not in allowed:
+        raise ValueError(f"iou {iou} is not a KITTI threshold of {metric} for {cls}: choose from {allowed}")
+    overlaps, pd, pg, gt, dt, gt_frame, dc_det, dc_ov, _ = _prepare(gt_annos, dt_annos, (cls,))
+    dc_hit = None
+    if metric == "bbox":
+        dc_hit = np.zeros(len(dt["score"]), bool)
+        dc_hit[dc_det[dc_ov > iou]] = True
+    return _eval_metric(overlaps[metric], pd, pg, gt, dt, gt_frame, dc_hit, iou, DIFFICULTIES.index(difficulty),
+                        cls.lower(), False, curve=True)
 
 def format_table(
     results: Mapping[str, float] | Mapping[str, Mapping[str, float]],
