@@ -69,8 +69,10 @@ def main() -> None:
     print(f"{args.metric} AP@{args.iou:g} {args.difficulty}: interpolated precision at recall 0.1 .. 1.0 "
           "(AP11 sums them with recall 0, over 11); a gain over k - 1 = shared (precision at recalls both reach) "
           "+ new (recall tenths, or for R40 fortieths, reached first)")
+    every = []
     for folder in args.dirs:
         curves = curves_of(folder, args.metric, args.difficulty, args.iou)
+        every.append(curves)
         print(f"\n{folder}")
         print(f"  {'k':>2} {'AP11':>6} {'R40':>6} {'recall':>7}  precision at recall 0.1 .. 1.0"
               f"{'':>27}AP11 gain: shared + new    R40 gain: shared + new")
@@ -82,6 +84,21 @@ def main() -> None:
                 s40, n40 = split_gain(curves[k - 1], c, R40_POINTS)
                 row += f"   {s11 + n11:+5.1f} = {s11:+5.1f} {n11:+5.1f}      {s40 + n40:+5.1f} = {s40:+5.1f} {n40:+5.1f}"
             print(row)
+    if len(every) > 1:
+        print_means(every)
+
+
+def print_means(every: list[list[np.ndarray]]) -> None:
+    """Means over the folders (seeds) of the recall reached after k curtains and of the two parts of the gains
+    of 1 curtain over 0 and of the last over 1."""
+    ks = min(len(curves) for curves in every)
+    print(f"\nmean over the {len(every)} folders: recall reached after k = 0..{ks - 1}: "
+          + " / ".join(f"{np.mean([recall_reached(c[k]) for c in every]):.3f}" for k in range(ks)))
+    for hi, lo in ((1, 0), (ks - 1, 1)):
+        for name, points in (("AP11", AP11_POINTS), ("R40", R40_POINTS)):
+            parts = np.array([split_gain(c[lo], c[hi], points) for c in every])  # (folders, 2)
+            print(f"  {hi} curtains over {lo}, {name}: {parts.sum(1).mean():+.1f} = shared {parts[:, 0].mean():+.1f} "
+                  f"+ new {parts[:, 1].mean():+.1f}  (new per folder: {' '.join(f'{x:+.1f}' for x in parts[:, 1])})")
 
 
 if __name__ == "__main__":

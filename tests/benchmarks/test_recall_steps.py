@@ -50,12 +50,14 @@ def test_end_to_end_one_more_car_found_is_a_new_recall_tenth(tmp_path):
     for k, found in enumerate((38, 39)):
         write_label_folder(root / f"k{k}", names, [car_anno([10.0 + f / 4] if f < found else [], [0.9 - 0.001 * f]
                                                             if f < found else []) for f in range(80)])
-    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "recall_steps.py"), str(tmp_path / "run")],
-                         capture_output=True, text=True, check=True).stdout
+    out = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "recall_steps.py"), str(tmp_path / "run"),
+                          str(tmp_path / "run")], capture_output=True, text=True, check=True).stdout  # twice: the means
     rows = [line.split() for line in out.splitlines() if line.strip()[:2] in ("0 ", "1 ")]
     assert rows[0][:4] == ["0", "45.5", "47.5", "0.475"]
     assert rows[1][:4] == ["1", "54.5", "50.0", "0.500"]
     assert rows[1][-8:] == ["+9.1", "=", "+0.0", "+9.1", "+2.5", "=", "+0.0", "+2.5"]
+    assert "recall reached after k = 0..1: 0.475 / 0.500" in out
+    assert "1 curtains over 0, AP11: +9.1 = shared +0.0 + new +9.1  (new per folder: +9.1 +9.1)" in out
     missing = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "recall_steps.py"), str(tmp_path / "none")],
                              capture_output=True, text=True)
     assert missing.returncode != 0 and "export_kitti=true" in missing.stderr
