@@ -54,7 +54,7 @@ def curves_of(folder: Path, metric: str, difficulty: str, iou: float) -> list[np
     frames, gts, _ = read_label_folder(root / "gt")
     out = []
     for k in range(len(list(root.glob("k*")))):
-        _, dts, missing = read_label_folder(root / f"k{k}", frames, detections=True)
+        _, dts, _ = read_label_folder(root / f"k{k}", frames, detections=True)
         out.append(precision_curve(gts, dts, metric=metric, difficulty=difficulty, iou=iou))
     return out
 

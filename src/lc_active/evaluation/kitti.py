@@ -474,7 +474,6 @@ def evaluate(
     return results
 
 
-
 def precision_curve(
     gt_annos: Sequence[Mapping],
     dt_annos: Sequence[Mapping],
