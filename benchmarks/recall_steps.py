@@ -94,7 +94,7 @@ def print_means(every: list[list[np.ndarray]]) -> None:
     ks = min(len(curves) for curves in every)
     print(f"\nmean over the {len(every)} folders: recall reached after k = 0..{ks - 1}: "
           + " / ".join(f"{np.mean([recall_reached(c[k]) for c in every]):.3f}" for k in range(ks)))
-    for hi, lo in ((1, 0), (ks - 1, 1)):
+    for hi, lo in [(1, 0)] + ([(ks - 1, 1)] if ks > 2 else []):
         for name, points in (("AP11", AP11_POINTS), ("R40", R40_POINTS)):
             parts = np.array([split_gain(c[lo], c[hi], points) for c in every])  # (folders, 2)
             print(f"  {hi} curtains over {lo}, {name}: {parts.sum(1).mean():+.1f} = shared {parts[:, 0].mean():+.1f} "

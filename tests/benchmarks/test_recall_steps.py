@@ -58,6 +58,7 @@ def test_end_to_end_one_more_car_found_is_a_new_recall_tenth(tmp_path):
     assert rows[1][-8:] == ["+9.1", "=", "+0.0", "+9.1", "+2.5", "=", "+0.0", "+2.5"]
     assert "recall reached after k = 0..1: 0.475 / 0.500" in out
     assert "1 curtains over 0, AP11: +9.1 = shared +0.0 + new +9.1  (new per folder: +9.1 +9.1)" in out
+    assert "over 1," not in out  # with one curtain there is no "last over 1"
     missing = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "recall_steps.py"), str(tmp_path / "none")],
                              capture_output=True, text=True)
     assert missing.returncode != 0 and "export_kitti=true" in missing.stderr
