@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Ten DP curtains with curtain memory on the schedule's two-process models (run.sh), every seed done: 3D AP@0.5
-# moderate after k curtains, the paired gain over none, and against the error oracle's single curtain
-# (errors_schedule2_vkitti[_s<seed>]) and three DP curtains without memory (schedule2_vkitti[_s<seed>]) (compare.txt).
+# Ten DP curtains on the schedule's two-process models with and without curtain memory (run.sh), every seed done:
+# 3D AP@0.5 moderate after k curtains, the paired gain over none, memory against none at each k, and ten curtains
+# against the error oracle's single one (errors_schedule2_vkitti[_s<seed>]) (compare.txt).
 cd "$(dirname "$0")/../../../.." && here=results/streets/schedule2/k10
 python - > $here/compare.txt <<'PY'
 import sys
@@ -9,20 +9,22 @@ from pathlib import Path
 sys.path.insert(0, "benchmarks")
 from claims_stats import read_sweep, t_interval
 here, runs = Path("results/streets/schedule2/k10"), Path("results/streets/runs")
-seeds = [s for s in range(5) if (here / f"memory_s{s}" / "sweep_test.csv").is_file()]
+seeds = [s for s in range(5) if all((here / f"{v}_s{s}" / "sweep_test.csv").is_file() for v in ("memory", "plain"))]
 name = lambda s: "schedule2_vkitti" + (f"_s{s}" if s else "")
-memory = [read_sweep(here / f"memory_s{s}" / "sweep_test.csv") for s in seeds]
+sweeps = {v: [read_sweep(here / f"{v}_s{s}" / "sweep_test.csv") for s in seeds] for v in ("memory", "plain")}
 oracle = [read_sweep(runs / f"errors_{name(s)}" / "sweep_test.csv") for s in seeds]
-plain = [read_sweep(runs / name(s) / "sweep_test.csv") for s in seeds]
-print(f"3D AP@0.5 moderate, DP with curtain memory, seeds {seeds}: mean [95 % t-interval]; gains paired over seeds")
+cell = lambda xs: f"{str(t_interval(xs)):<22}"
+print(f"3D AP@0.5 moderate, ten DP curtains with curtain memory and without (the paper's planner), seeds {seeds}:")
+print("mean [95 % t-interval]; gains and differences paired over seeds")
 for ap in ("R11", "R40"):
     key = f"3d/moderate/iou0.5/{ap}"
-    print(f"\n{ap}")
+    print(f"\n{ap}{'':>10}{'memory':<22}{'over none':<22}{'without memory':<22}{'over none':<22}memory - without")
     for k in (0, 1, 3, 5, 10):
-        v = [m[k][key] for m in memory]
-        gain = [m[k][key] - m[0][key] for m in memory]
-        print(f"  after {k:>2}: {str(t_interval(v)):<22} over none: {str(t_interval(gain)):<22} per seed: "
-              + " / ".join(f"{x:.1f}" for x in v))
-    print(f"  10 with memory - error oracle's one: {t_interval([m[10][key] - o[1][key] for m, o in zip(memory, oracle)])}")
-    print(f"  10 with memory - 3 without:          {t_interval([m[10][key] - p[3][key] for m, p in zip(memory, plain)])}")
+        m, p = ([r[k][key] for r in sweeps[v]] for v in ("memory", "plain"))
+        m0, p0 = ([r[0][key] for r in sweeps[v]] for v in ("memory", "plain"))
+        print(f"  after {k:>2}: " + cell(m) + cell([a - b for a, b in zip(m, m0)]) + cell(p)
+              + cell([a - b for a, b in zip(p, p0)]) + cell([a - b for a, b in zip(m, p)]))
+    for v in ("memory", "plain"):
+        print(f"  ten curtains ({v}) - the error oracle's one: "
+              f"{t_interval([r[10][key] - o[1][key] for r, o in zip(sweeps[v], oracle)])}")
 PY
