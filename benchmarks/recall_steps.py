@@ -26,6 +26,11 @@ AP11_POINTS = np.arange(0, 41, 4)
 R40_POINTS = np.arange(1, 41)
 
 
+def ap(curve: np.ndarray, points: np.ndarray) -> float:
+    """AP in percent of an interpolated (41,) curve on the sample ``points`` (AP11_POINTS: AP11; R40_POINTS: AP_R40)."""
+    return float(curve[points].mean() * 100)
+
+
 def recall_reached(curve: np.ndarray) -> float:
     """Largest recall (sample point / 40) at which the interpolated (41,) curve has a precision, 0 if none."""
     nonzero = np.flatnonzero(curve > 0)
@@ -77,7 +82,7 @@ def main() -> None:
         print(f"  {'k':>2} {'AP11':>6} {'R40':>6} {'recall':>7}  precision at recall 0.1 .. 1.0"
               f"{'':>27}AP11 gain: shared + new    R40 gain: shared + new")
         for k, c in enumerate(curves):
-            row = (f"  {k:>2} {c[AP11_POINTS].sum() / 11 * 100:6.1f} {c[R40_POINTS].sum() / 40 * 100:6.1f} "
+            row = (f"  {k:>2} {ap(c, AP11_POINTS):6.1f} {ap(c, R40_POINTS):6.1f} "
                    f"{recall_reached(c):7.3f}  " + " ".join(f"{p:.2f}" for p in c[AP11_POINTS[1:]]))
             if k:
                 s11, n11 = split_gain(curves[k - 1], c, AP11_POINTS)

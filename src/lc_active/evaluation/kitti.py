@@ -427,6 +427,13 @@ def _prepare(gt_annos, dt_annos, classes: tuple[str, ...]):
     return overlaps, pd, pg, gt, dt, gt_frame, dc_det, dc_ov, compute_aos
 
 
+def _dontcare_hits(n_dt: int, dc_det: np.ndarray, dc_ov: np.ndarray, thr: float) -> np.ndarray:
+    """(n_dt,) bool: detections covered by a DontCare region beyond ``thr`` (2D metric only; see ``_prepare``)."""
+    hit = np.zeros(n_dt, bool)
+    hit[dc_det[dc_ov > thr]] = True
+    return hit
+
+
 def evaluate(
     gt_annos: Sequence[Mapping],
     dt_annos: Sequence[Mapping],
@@ -457,10 +464,7 @@ def evaluate(
         prefix = f"{cls_name}/" if len(classes) > 1 else ""
         for m, metric in enumerate(_METRICS):
             for thr in sorted({setting[m] for setting in IOU_SETTINGS[cls]}, reverse=True):
-                dc_hit = None
-                if metric == "bbox":
-                    dc_hit = np.zeros(len(dt["score"]), bool)
-                    dc_hit[dc_det[dc_ov > thr]] = True
+                dc_hit = _dontcare_hits(len(dt["score"]), dc_det, dc_ov, thr) if metric == "bbox" else None
                 for d, diff in enumerate(DIFFICULTIES):
                     (r11, r40), aos = _eval_metric(
                         overlaps[metric], pd, pg, gt, dt, gt_frame, dc_hit, thr, d, cls,
@@ -502,10 +506,7 @@ def precision_curve(
     if iou not in allowed:
         raise ValueError(f"iou {iou} is not a KITTI threshold of {metric} for {cls}: choose from {allowed}")
     overlaps, pd, pg, gt, dt, gt_frame, dc_det, dc_ov, _ = _prepare(gt_annos, dt_annos, (cls,))
-    dc_hit = None
-    if metric == "bbox":
-        dc_hit = np.zeros(len(dt["score"]), bool)
-        dc_hit[dc_det[dc_ov > iou]] = True
+    dc_hit = _dontcare_hits(len(dt["score"]), dc_det, dc_ov, iou) if metric == "bbox" else None
     return _eval_metric(overlaps[metric], pd, pg, gt, dt, gt_frame, dc_hit, iou, DIFFICULTIES.index(difficulty),
                         cls.lower(), False, curve=True)
 
