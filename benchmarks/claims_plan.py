@@ -59,6 +59,9 @@ class Study:
             (v2); otherwise every model trains with the default (population statistics at the end of fit).
         error_oracle: also evaluate every main model with the error oracle (``planner=oracle_errors``).
         world: the data, in the report's title.
+        steps: the trainings' steps (``--steps`` by default).
+        trainer: overrides every training adds (v5: two one-thread DDP processes of one cloud each, the main job's
+            ``+experiment=synthetic_3curtains_2cpu``, so every family trains as it does).
     """
 
     name: str
@@ -71,6 +74,8 @@ class Study:
     posthoc_bn: bool
     error_oracle: bool
     world: str
+    steps: int = STEPS
+    trainer: tuple[str, ...] = ()
 
 
 DEFAULT_STUDY = "v3"
@@ -80,6 +85,11 @@ STUDIES = {
     # issue 23: at least 5 seeds for the main, single-beam-only, dp1 and oracle-trained models, 3 for the rest
     "v3": Study("v3", ROOT / "results" / "claims_v3", (0, 1, 2, 3, 4), (0, 1, 2), ("dp3", "dp1", "sb_only", "oracle3"), (),
                 "t95", False, True, "synthetic streets v3: road relief, a tilting rig, many worlds"),
+    # the v3 study's runs on the v5 worlds (headings, vehicle sizes and class mix from KITTI's labels, the default data
+    # since commit 3d5a241) at the two-process main job's budget (results/streets.md sections 14, 15)
+    "v5": Study("v5", ROOT / "results" / "claims_v5", (0, 1, 2, 3, 4), (0, 1, 2), ("dp3", "dp1", "sb_only", "oracle3"), (),
+                "t95", False, True, "synthetic streets v5: KITTI's headings, vehicle sizes and class mix; two processes",
+                steps=3000, trainer=("trainer=ddp_cpu", "data.batch_size=1")),
 }
 
 
@@ -112,7 +122,7 @@ def plan(runs: Path, main_seeds: list[int], seeds: list[int], steps: int, study:
             # v2: the claims are measured on the models as trained; the BatchNorm study applies population
             # statistics post hoc (bn_population.py) to these same checkpoints
             bn = ("bn_statistics=running",) if study.posthoc_bn else ()
-            o = (*overrides, *bn, f"seed={s}", f"trainer.max_steps={steps}")
+            o = (*overrides, *bn, *study.trainer, f"seed={s}", f"trainer.max_steps={steps}")
             jobs.append(Job(name, family, s, "lc_active.train", (*o, f"hydra.run.dir={runs / name}"), o, "train", f"{name}/sweep_test.csv"))
     for s in main_seeds:
         run, calib = f"dp3_s{s}", f"calib_dp3_s{s}"

@@ -1,7 +1,11 @@
 """The paper's claims in the new regime (``results/regime.md``), with seeds: trains, evaluates, writes the report.
 
-    python benchmarks/reproduce.py [--out results/claims_v2] [--jobs 2] [--steps 1500] [--main-seeds 0 1 2]
+    python benchmarks/reproduce.py [--study v3|v5|v2] [--out DIR] [--jobs 2] [--steps N] [--main-seeds 0 1 2]
                                    [--seeds 0 1] [--only NAME_OR_FAMILY ...] [--report-only] [--compare DIR] [--publish]
+
+The studies (``claims_plan.STUDIES``): ``v2`` the flat world's, ``v3`` the streets with relief at the one-process
+budget (1500 steps), ``v5`` the same runs on the v5 worlds at the two-process main job's budget (3000 steps, every
+training two one-thread processes: run it with ``--jobs 1``).
 
 Every run uses the real entry points (``python -m lc_active.train`` / ``lc_active.evaluate``) or a benchmark
 script, with one torch thread per job (``OMP_NUM_THREADS=1``: several single-thread jobs use a 2-core machine
@@ -55,7 +59,7 @@ def study_args(args: argparse.Namespace, out: Path) -> list[str]:
     """The arguments that define the study (not the part, nor the parallelism), where they differ from the defaults."""
     study = STUDIES[args.study]
     given = [("--study", [args.study], args.study != DEFAULT_STUDY), ("--out", [str(out)], out.resolve() != study.out),
-             ("--steps", [str(args.steps)], args.steps != STEPS),
+             ("--steps", [str(args.steps)], args.steps != study.steps),
              ("--main-seeds", list(map(str, args.main_seeds)), tuple(args.main_seeds) != study.main_seeds),
              ("--seeds", list(map(str, args.seeds)), tuple(args.seeds) != study.seeds)]
     return [word for flag, values, differs in given if differs for word in (flag, *values)]
@@ -64,10 +68,11 @@ def study_args(args: argparse.Namespace, out: Path) -> list[str]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--study", choices=sorted(STUDIES), default=DEFAULT_STUDY,
-                        help="v3: the streets with relief, 95 %% intervals (default); v2: the flat world's study of record")
+                        help="v3: the streets with relief, 95 %% intervals (default); v5: the same on the v5 worlds at the two-process "
+                             "budget; v2: the flat world's study of record")
     parser.add_argument("--out", type=Path, help="the study's folder (default: the study's own, results/claims_<study>)")
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--steps", type=int, default=STEPS, help="training steps of every model (the main job's budget)")
+    parser.add_argument("--steps", type=int, help="training steps of every model (default: the study's, its main job's budget)")
     parser.add_argument("--main-seeds", type=int, nargs="+", help="seeds of the main families (default: the study's)")
     parser.add_argument("--seeds", type=int, nargs="+", help="seeds of every other model (the first: one-seed runs; default: the study's)")
     parser.add_argument("--only", nargs="+", help="only these runs (names or families)")
@@ -76,7 +81,7 @@ def main() -> None:
     parser.add_argument("--publish", action="store_true", help="also write the report to results/report.md (the README's link)")
     args = parser.parse_args()
     study = STUDIES[args.study]
-    args.out = args.out or study.out
+    args.out, args.steps = args.out or study.out, args.steps or study.steps
     args.main_seeds, args.seeds = args.main_seeds or list(study.main_seeds), args.seeds or list(study.seeds)
     use_rule(study.rule)
     out = args.out.resolve()

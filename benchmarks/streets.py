@@ -4,7 +4,7 @@
     python benchmarks/streets.py coverage [--presets flat vkitti kitti] [--worlds test unseen]
     python benchmarks/streets.py runs     [--presets vkitti kitti flat] [--jobs 2] [--only NAME ...]  # resumable
     python benchmarks/streets.py report                                   # results/streets/tables.md from the runs
-    python benchmarks/streets.py factors                                  # results/streets/unseen_factors.md
+    python benchmarks/streets.py factors  [--family v3 v5]                # results/streets/unseen_factors[_v5].md
 
 ``pose`` samples the rig and the road of ``--frames`` street layouts per preset (no rendering) and prints the
 body's pitch and roll against gravity (road slope + body attitude; KITTI's OXTS measures these) and the height of a
@@ -406,6 +406,14 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                 jobs += [(name, "lc_active.train", [*trained, *two_processes, f"seed={seed}", "eval_curtains=3"], None)]
                 jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [experiment, r, *_tested(_last(name)), *extra], name)
                          for prefix, experiment, extra in tests]
+            # issue 21 on v5: where the retention drop comes from, the unseen world's statistics one at a time
+            # (as factor_<factor>_dp3_s<seed> above), on the five v5 main models at 0 curtains
+            for factor in UNSEEN_FACTORS:
+                for seed in range(5):
+                    name = "v5_ddp2_vkitti" + (f"_s{seed}" if seed else "")
+                    jobs += [(f"factor_{factor}_{name}", "lc_active.evaluate",
+                              ["+experiment=synthetic_unseen_factors", r, f"data.test_dataset.worlds=[factor_{factor}]",
+                               *_tested(_last(name)), "eval_curtains=0"], name)]
     return jobs
 
 
@@ -464,25 +472,38 @@ def report(presets: list[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def factors_report(seeds: tuple[int, ...] = tuple(range(5))) -> str:
-    """Markdown table of the ``factor_*`` runs: each world's 3D AP@0.5 moderate at 0 curtains over the five main
-    models (mean and 95 % t-interval), its retention of the same model's held-out test AP (seed by seed) and the
-    paired difference to it."""
-    def ap(folder: Path, metric: str) -> list[float]:
-        return [read_sweep(Path(str(folder).format(seed=s)) / "sweep_test.csv")[0][metric] for s in seeds]
+#: the model families the factor worlds test: (their held-out test runs, the factor runs' suffix, the unseen runs,
+#: what they are), each a folder pattern over ``{seed}``
+FACTOR_FAMILIES = {
+    "v3": (ROOT / "results/claims_v3/runs/dp3_s{seed}", "dp3_s{seed}", RUNS / "unseen_dp3_s{seed}",
+           "the claims study's main models"),
+    "v5": (RUNS / "v5_ddp2_vkitti{suffix}", "v5_ddp2_vkitti{suffix}", RUNS / "unseen_v5_ddp2_vkitti{suffix}",
+           "the two-process main job's models on the v5 worlds"),
+}
 
-    test = ROOT / "results/claims_v3/runs/dp3_s{seed}"
-    worlds = [("test (held-out; the reference)", test)] + [(f"factor_{f}", RUNS / f"factor_{f}_dp3_s{{seed}}") for f in UNSEEN_FACTORS]
-    worlds.append(("unseen (its own seed)", RUNS / "unseen_dp3_s{seed}"))
+
+def factors_report(family: str = "v3", seeds: tuple[int, ...] = tuple(range(5))) -> str:
+    """Markdown table of the ``factor_*`` runs of one model ``family`` (``FACTOR_FAMILIES``): each world's 3D AP@0.5
+    moderate at 0 curtains over the five models (mean and 95 % t-interval), its retention of the same model's held-out
+    test AP (seed by seed) and the paired difference to it."""
+    def folder(pattern: Path | str, seed: int) -> Path:
+        return Path(str(pattern).format(seed=seed, suffix=f"_s{seed}" if seed else ""))
+
+    def ap(pattern: Path | str, metric: str) -> list[float]:
+        return [read_sweep(folder(pattern, s) / "sweep_test.csv")[0][metric] for s in seeds]
+
+    test, suffix, unseen, what = FACTOR_FAMILIES[family]
+    worlds = [("test (held-out; the reference)", test)] + [(f"factor_{f}", RUNS / f"factor_{f}_{suffix}") for f in UNSEEN_FACTORS]
+    worlds.append(("unseen (its own seed)", unseen))
     r11, r40 = "3d/moderate/iou0.5/R11", "3d/moderate/iou0.5/R40"
     ref = ap(test, r11)
-    lines = [f"3D AP@0.5 moderate at 0 curtains, the claims study's main models (seeds {list(seeds)}); mean [95 % t-interval]",
+    lines = [f"3D AP@0.5 moderate at 0 curtains, {what} (seeds {list(seeds)}); mean [95 % t-interval]",
              "", "| world | R11 | R40 | retention of the test AP (R11) | minus the test AP (R11, paired) |", "|---|---|---|---|---|"]
-    for name, folder in worlds:
-        if not all((Path(str(folder).format(seed=s)) / "sweep_test.csv").is_file() for s in seeds):
+    for name, pattern in worlds:
+        if not all((folder(pattern, s) / "sweep_test.csv").is_file() for s in seeds):
             lines.append(f"| {name} | not run | | | |")
             continue
-        a, b = ap(folder, r11), ap(folder, r40)
+        a, b = ap(pattern, r11), ap(pattern, r40)
         ret = t_interval([100 * x / y for x, y in zip(a, ref)])
         d = paired(a, ref)
         diff = f"{d.mean:+.1f} [{d.low:+.1f}, {d.high:+.1f}]" + (" real" if d.real else "") if d.known else f"{d.mean:+.1f}"
@@ -502,15 +523,16 @@ def main() -> None:
     r.add_argument("--presets", nargs="+", default=["vkitti", "kitti", "flat"])
     r.add_argument("--jobs", type=int, default=2)
     r.add_argument("--only", nargs="+", help="these runs only, in this order")
-    sub.add_parser("factors")
+    f = sub.add_parser("factors")
+    f.add_argument("--family", choices=list(FACTOR_FAMILIES), default="v3")
     t = sub.add_parser("report")
     t.add_argument("--presets", nargs="+", default=["vkitti", "kitti", "flat"])
     args = p.parse_args()
     if args.part == "runs":
         return run_all(args.presets, args.jobs, args.only)
     if args.part == "factors":
-        text = factors_report()
-        (OUT / "unseen_factors.md").write_text(text)
+        text = factors_report(args.family)
+        (OUT / ("unseen_factors.md" if args.family == "v3" else f"unseen_factors_{args.family}.md")).write_text(text)
         return print(text)
     if args.part == "report":
         text = report(args.presets)

@@ -194,14 +194,14 @@ def test_claims_and_targets_on_a_fake_runs_folder(tmp_path, monkeypatch):
     assert "NOT one consistent set of runs" in R.report(out, jobs, runs, 1500, "python benchmarks/reproduce.py")
 
 
-@pytest.mark.parametrize("study, runs, verdicts", [("v2", 95, 2 * (8 + 6)), ("v3", 82, 8 + 7)])
+@pytest.mark.parametrize("study, runs, verdicts", [("v2", 95, 2 * (8 + 6)), ("v3", 82, 8 + 7), ("v5", 82, 8 + 7)])
 def test_report_only_on_an_empty_folder_lists_every_run_as_not_run_yet(tmp_path, study, runs, verdicts):
     proc = subprocess.run([sys.executable, "benchmarks/reproduce.py", "--study", study, "--report-only", "--out", str(tmp_path)],
                           cwd=ROOT, capture_output=True, text=True, env={"OMP_NUM_THREADS": "1", "PATH": ""})
     assert proc.returncode == 0, proc.stderr
     text = (tmp_path / "report.md").read_text()
     s = R.STUDIES[study]
-    jobs = R.plan(tmp_path / "runs", list(s.main_seeds), list(s.seeds), R.STEPS, s)
+    jobs = R.plan(tmp_path / "runs", list(s.main_seeds), list(s.seeds), s.steps, s)
     for name, job in jobs.items():
         assert f"| {name} | {job.family} | not run yet |" in text
         assert R.shlex.join(job.argv()) in text  # its command, to run it by hand
@@ -269,6 +269,25 @@ def test_the_v3_study_has_the_issues_seeds_the_error_oracle_and_no_post_hoc_batc
         assert cfg.bn_statistics == "frozen" and "bn_statistics=running" not in job.composes  # the default
         if family == "eval_oracle_errors":
             assert cfg.planner_name == "oracle_errors" and cfg.ckpt_path.endswith(f"dp3_s{job.seed}/checkpoints/last.ckpt")
+
+
+def test_the_v5_study_is_the_v3_study_on_two_processes_at_twice_the_steps(compose, tmp_path):
+    v3, v5 = R.STUDIES["v3"], R.STUDIES["v5"]
+    three = R.plan(tmp_path / "runs", list(v3.main_seeds), list(v3.seeds), v3.steps, v3)
+    five = R.plan(tmp_path / "runs", list(v5.main_seeds), list(v5.seeds), v5.steps, v5)
+    assert list(three) == list(five) and (v3.steps, v5.steps) == (1500, 3000)
+    for name, job in five.items():
+        if job.script != "lc_active.train":
+            assert job.args == three[name].args, name  # evaluations and probes as v3's, on the v5 study's checkpoints
+            continue
+        added = [w for w in job.composes if w not in three[name].composes]
+        assert added == ["trainer=ddp_cpu", "data.batch_size=1", "trainer.max_steps=3000"], name
+    for family in ("dp3", "random"):  # a family with the main experiment and one with its own
+        job = next(j for j in five.values() if j.family == family)
+        cfg = compose(list(job.composes), tmp_path, config_name="train")
+        main_job = compose(["+experiment=synthetic_3curtains_2cpu"], tmp_path, config_name="train")
+        assert (cfg.trainer.strategy, cfg.trainer.devices, cfg.data.batch_size, cfg.trainer.max_steps) == (
+            main_job.trainer.strategy, main_job.trainer.devices, main_job.data.batch_size, main_job.trainer.max_steps)
 
 
 def test_the_v3_report_judges_by_intervals(tmp_path):

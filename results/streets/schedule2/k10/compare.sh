@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # Ten DP curtains on the schedule's two-process models with and without curtain memory (run.sh), every seed done:
 # 3D AP@0.5 moderate after k curtains, the paired gain over none, memory against none at each k, and ten curtains
-# against the error oracle's single one (errors_schedule2_vkitti[_s<seed>]) (compare.txt).
-cd "$(dirname "$0")/../../../.." && here=results/streets/schedule2/k10
-python - > $here/compare.txt <<'PY'
+# against the error oracle's single one (errors_FAMILY[_s<seed>]) (OUT/compare.txt).
+#   bash results/streets/schedule2/k10/compare.sh [FAMILY OUT]   # the defaults as run.sh's
+cd "$(dirname "$0")/../../../.." && family=${1:-schedule2_vkitti} here=${2:-results/streets/schedule2/k10}
+python - "$family" "$here" > $here/compare.txt <<'PY'
 import sys
 from pathlib import Path
 sys.path.insert(0, "benchmarks")
 from claims_stats import read_sweep, t_interval
-here, runs = Path("results/streets/schedule2/k10"), Path("results/streets/runs")
+family, here, runs = sys.argv[1], Path(sys.argv[2]), Path("results/streets/runs")
 seeds = [s for s in range(5) if all((here / f"{v}_s{s}" / "sweep_test.csv").is_file() for v in ("memory", "plain"))]
-name = lambda s: "schedule2_vkitti" + (f"_s{s}" if s else "")
+name = lambda s: family + (f"_s{s}" if s else "")
 sweeps = {v: [read_sweep(here / f"{v}_s{s}" / "sweep_test.csv") for s in seeds] for v in ("memory", "plain")}
 oracle = [read_sweep(runs / f"errors_{name(s)}" / "sweep_test.csv") for s in seeds]
 cell = lambda xs: f"{str(t_interval(xs)):<22}"
