@@ -5,13 +5,14 @@
 # of each. 3D AP@0.5 moderate on the held-out test world after 0 / 1 / 3 DP curtains, with curtain memory, with the
 # error oracle's curtains, and on the unseen world; mean [95 % t-interval] over seeds; differences by Welch
 # (compare.txt). The one-process schedule's unseen runs used curtain memory, so its unseen rows are left out.
-cd "$(dirname "$0")/../../.." && here=results/streets/schedule2
-python - > $here/compare.txt <<'PY'
+# `compare.sh v5_` compares the same families on the v5 worlds (v5_ddp2_vkitti, v5_schedule2_vkitti; compare_v5.txt).
+cd "$(dirname "$0")/../../.." && here=results/streets/schedule2 prefix=${1:-}
+python - "$prefix" > $here/compare${prefix:+_${prefix%_}}.txt <<'PY'
 import sys
 from pathlib import Path
 sys.path.insert(0, "benchmarks")
 from claims_stats import read_sweep, t_interval, welch, world_rows
-runs = Path("results/streets/runs")
+runs, prefix = Path("results/streets/runs"), sys.argv[1]
 suffix = lambda s: f"_s{s}" if s else ""
 def family(dirs):
     """{seed: {role: sweep}} for the seeds whose runs of every role are done; dirs: role -> (seed -> run name)."""
@@ -22,16 +23,16 @@ def family(dirs):
             out[s] = {role: read_sweep(p) for role, p in paths.items()}
     return out
 families = {
-    "main job, 2 processes, 3000 steps (ddp2)": family({"dp": lambda s: f"ddp2_vkitti{suffix(s)}",
-                                                       "errors": lambda s: f"errors_ddp2_vkitti{suffix(s)}",
-                                                       "unseen": lambda s: f"unseen_ddp2_vkitti{suffix(s)}"}),
-    "schedule, 2 processes, 3000 steps (schedule2)": family({"dp": lambda s: f"schedule2_vkitti{suffix(s)}",
-                                                            "errors": lambda s: f"errors_schedule2_vkitti{suffix(s)}",
-                                                            "memory": lambda s: f"memory_schedule2_vkitti{suffix(s)}",
-                                                            "unseen": lambda s: f"unseen_schedule2_vkitti{suffix(s)}"}),
-    "schedule, 1 process, 1500 steps (schedule)": family({"dp": lambda s: f"dp_schedule_vkitti{suffix(s)}",
-                                                         "errors": lambda s: f"errors_schedule_vkitti{suffix(s)}",
-                                                         "memory": lambda s: f"memory_schedule_vkitti{suffix(s)}"}),
+    "main job, 2 processes, 3000 steps (ddp2)": family({"dp": lambda s: f"{prefix}ddp2_vkitti{suffix(s)}",
+                                                       "errors": lambda s: f"errors_{prefix}ddp2_vkitti{suffix(s)}",
+                                                       "unseen": lambda s: f"unseen_{prefix}ddp2_vkitti{suffix(s)}"}),
+    "schedule, 2 processes, 3000 steps (schedule2)": family({"dp": lambda s: f"{prefix}schedule2_vkitti{suffix(s)}",
+                                                            "errors": lambda s: f"errors_{prefix}schedule2_vkitti{suffix(s)}",
+                                                            "memory": lambda s: f"memory_{prefix}schedule2_vkitti{suffix(s)}",
+                                                            "unseen": lambda s: f"unseen_{prefix}schedule2_vkitti{suffix(s)}"}),
+    "schedule, 1 process, 1500 steps (schedule)": family({"dp": lambda s: f"dp_{prefix}schedule_vkitti{suffix(s)}",
+                                                         "errors": lambda s: f"errors_{prefix}schedule_vkitti{suffix(s)}",
+                                                         "memory": lambda s: f"memory_{prefix}schedule_vkitti{suffix(s)}"}),
 }
 def rows(fam, key):
     r = {}
@@ -68,4 +69,4 @@ for metric in ("R11", "R40"):
             a, b = values[base].get(row, []), values[new][row]
             print(f"    {row:<26}{welch(b, a) if len(a) > 1 and len(b) > 1 else 'n/a (fewer than two seeds)'}")
 PY
-cat $here/compare.txt
+cat $here/compare${prefix:+_${prefix%_}}.txt

@@ -4,14 +4,14 @@
 # find the cars the first look missed on a detector that can use a curtain on such a car, and how much of that is
 # memory's? Sweeps exported (exports/, not committed) for benchmarks/recall_steps.py (summary.txt); rows 0..3 must equal
 # memory_FAMILY[_s<seed>] and FAMILY[_s<seed>] (checked). Then compare.sh with the same arguments.
-#   bash results/streets/schedule2/k10/run.sh [FAMILY OUT]   # e.g. v5_schedule2_vkitti results/streets/schedule2/k10_v5
+#   [SEEDS="0 1"] bash results/streets/schedule2/k10/run.sh [FAMILY OUT]   # e.g. v5_schedule2_vkitti results/streets/schedule2/k10_v5
 cd "$(dirname "$0")/../../../.." && export OMP_NUM_THREADS=1 WANDB_MODE=disabled
 family=${1:-schedule2_vkitti} here=${2:-results/streets/schedule2/k10} runs=results/streets/runs
 mkdir -p $here
 : > $here/summary.part
 for variant in memory plain; do
   dirs=()
-  for s in 0 1 2 3 4; do
+  for s in ${SEEDS:-0 1 2 3 4}; do
     name=$family$([ $s = 0 ] || echo _s$s) out=$here/exports/${variant}_s$s
     [ $variant = memory ] && same=$runs/memory_$name extra=curtain_memory=true || same=$runs/$name extra=
     [ -s $runs/$name/sweep_test.csv ] || continue
