@@ -1,0 +1,10 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- planner=oracle
+- planner.oracle_fraction=1.0
+- oracle_final_fraction=0.0
+- trainer=ddp_cpu
+- data.batch_size=1
+- trainer.max_steps=3000
+- seed=4
+- eval_curtains=3
