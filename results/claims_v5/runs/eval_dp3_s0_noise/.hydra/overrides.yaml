@@ -1,0 +1,4 @@
+- +experiment=synthetic_3curtains
+- callbacks=full
+- ckpt_path=results/claims_v5/runs/dp3_s0/checkpoints/last.ckpt
+- eval_curtains=3
