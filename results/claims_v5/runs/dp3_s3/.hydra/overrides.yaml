@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- trainer=ddp_cpu
+- data.batch_size=1
+- seed=3
+- trainer.max_steps=3000
