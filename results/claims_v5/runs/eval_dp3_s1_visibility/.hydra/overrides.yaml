@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.4545
+- calibration.bias=1.1304
+- callbacks=default
+- ckpt_path=results/claims_v5/runs/dp3_s1/checkpoints/last.ckpt
+- eval_curtains=3

@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.5858
+- calibration.bias=1.4514
+- callbacks=default
+- ckpt_path=results/claims_v5/runs/dp3_s2/checkpoints/last.ckpt
+- eval_curtains=3

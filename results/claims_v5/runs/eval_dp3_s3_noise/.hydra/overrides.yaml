@@ -1,0 +1,6 @@
+- +experiment=synthetic_3curtains
+- callbacks=full
+- ~callbacks.timing
+- ~callbacks.figures
+- ckpt_path=results/claims_v5/runs/dp3_s3/checkpoints/last.ckpt
+- eval_curtains=3

@@ -1,0 +1,5 @@
+- +experiment=synthetic_3curtains
+- planner=oracle_errors
+- callbacks=default
+- ckpt_path=results/claims_v5/runs/dp3_s4/checkpoints/last.ckpt
+- eval_curtains=3

@@ -1,0 +1,6 @@
+- +experiment=synthetic_visibility_calibrated
+- calibration.scale=2.5654
+- calibration.bias=1.3898
+- callbacks=default
+- ckpt_path=results/claims_v5/runs/dp3_s4/checkpoints/last.ckpt
+- eval_curtains=3
