@@ -473,7 +473,7 @@ def report(presets: list[str]) -> str:
 
 
 #: the model families the factor worlds test: (their held-out test runs, the factor runs' suffix, the unseen runs,
-#: what they are), each a folder pattern over ``{seed}``
+#: what they are), each a folder pattern over ``{seed}`` or ``{suffix}`` (``_s<seed>``, empty for seed 0)
 FACTOR_FAMILIES = {
     "v3": (ROOT / "results/claims_v3/runs/dp3_s{seed}", "dp3_s{seed}", RUNS / "unseen_dp3_s{seed}",
            "the claims study's main models"),
