@@ -1,0 +1,6 @@
+- +experiment=synthetic_sb_only
+- eval_curtains=3
+- trainer=ddp_cpu
+- data.batch_size=1
+- seed=2
+- trainer.max_steps=3000
