@@ -65,6 +65,33 @@ DISTANCE_BINS = (0, 20, 30, 40, 50, 70.4)
 KITTI_BEAM = {20: (-0.2, 0.2), 40: (-0.55, 0.55), 70: (-1.2, 1.3)}
 #: the unseen world's changes against the held-out test world, one world each (conf/experiment/synthetic_unseen_factors.yaml)
 UNSEEN_FACTORS = ("angle", "width", "traffic", "headings", "parking", "median", "vehicles", "all")
+#: the model families the factor worlds test: (their held-out test runs, the factor runs' suffix, the unseen runs,
+#: what they are), each a folder pattern over ``{seed}`` or ``{suffix}`` (``_s<seed>``, empty for seed 0)
+FACTOR_FAMILIES = {
+    "v3": (ROOT / "results/claims_v3/runs/dp3_s{seed}", "dp3_s{seed}", RUNS / "unseen_dp3_s{seed}",
+           "the claims study's main models"),
+    "v5": (RUNS / "v5_ddp2_vkitti{suffix}", "v5_ddp2_vkitti{suffix}", RUNS / "unseen_v5_ddp2_vkitti{suffix}",
+           "the two-process main job's models on the v5 worlds"),
+}
+
+
+def _family_folder(pattern: Path | str, seed: int) -> Path | str:
+    """One seed's folder (or name) of a ``FACTOR_FAMILIES`` pattern."""
+    return type(pattern)(str(pattern).format(seed=seed, suffix=f"_s{seed}" if seed else ""))
+
+
+def _factor_runs(family: str, relief: str) -> list[tuple[str, str, list[str], str | None]]:
+    """The ``factor_<factor>_<suffix>`` evaluations of one model family (``planned_runs``' rows): each unseen-world
+    statistic on its own world, every seed's model at 0 curtains; a model trained by this study is waited for."""
+    test, suffix, _, _ = FACTOR_FAMILIES[family]
+    jobs = []
+    for factor in UNSEEN_FACTORS:
+        for seed in range(5):
+            run = _family_folder(test, seed)
+            jobs.append((f"factor_{factor}_{_family_folder(suffix, seed)}", "lc_active.evaluate",
+                         ["+experiment=synthetic_unseen_factors", relief, f"data.test_dataset.worlds=[factor_{factor}]",
+                          *_tested(_last(run)), "eval_curtains=0"], run.name if run.parent == RUNS else None))
+    return jobs
 
 
 def preset_generator(preset: str, world: str = "avenue") -> GeneratorConfig:
@@ -255,12 +282,7 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                                                                         *_tested(_last(ROOT / "results/claims_v3/runs" / f"dp3_s{seed}"))], None)]
             # issue 21: the unseen world's statistics one at a time (conf/experiment/synthetic_unseen_factors.yaml), the
             # same five models at 0 curtains (the retention target's measure)
-            for factor in UNSEEN_FACTORS:
-                for seed in range(5):
-                    ckpt = _last(ROOT / "results/claims_v3/runs" / f"dp3_s{seed}")
-                    jobs += [(f"factor_{factor}_dp3_s{seed}", "lc_active.evaluate",
-                              ["+experiment=synthetic_unseen_factors", r, f"data.test_dataset.worlds=[factor_{factor}]",
-                               *_tested(ckpt), "eval_curtains=0"], None)]
+            jobs += _factor_runs("v3", r)
             # issue 21, one change against the main job: SECOND's per-object rotation (conf/augmentation/objects.yaml),
             # three seeds, on the held-out, the unseen and the angled-parking world (against dp3_s<seed>)
             for seed in range(3):
@@ -408,12 +430,7 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                          for prefix, experiment, extra in tests]
             # issue 21 on v5: where the retention drop comes from, the unseen world's statistics one at a time
             # (as factor_<factor>_dp3_s<seed> above), on the five v5 main models at 0 curtains
-            for factor in UNSEEN_FACTORS:
-                for seed in range(5):
-                    name = "v5_ddp2_vkitti" + (f"_s{seed}" if seed else "")
-                    jobs += [(f"factor_{factor}_{name}", "lc_active.evaluate",
-                              ["+experiment=synthetic_unseen_factors", r, f"data.test_dataset.worlds=[factor_{factor}]",
-                               *_tested(_last(name)), "eval_curtains=0"], name)]
+            jobs += _factor_runs("v5", r)
     return jobs
 
 
@@ -472,25 +489,13 @@ def report(presets: list[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-#: the model families the factor worlds test: (their held-out test runs, the factor runs' suffix, the unseen runs,
-#: what they are), each a folder pattern over ``{seed}`` or ``{suffix}`` (``_s<seed>``, empty for seed 0)
-FACTOR_FAMILIES = {
-    "v3": (ROOT / "results/claims_v3/runs/dp3_s{seed}", "dp3_s{seed}", RUNS / "unseen_dp3_s{seed}",
-           "the claims study's main models"),
-    "v5": (RUNS / "v5_ddp2_vkitti{suffix}", "v5_ddp2_vkitti{suffix}", RUNS / "unseen_v5_ddp2_vkitti{suffix}",
-           "the two-process main job's models on the v5 worlds"),
-}
-
 
 def factors_report(family: str = "v3", seeds: tuple[int, ...] = tuple(range(5))) -> str:
     """Markdown table of the ``factor_*`` runs of one model ``family`` (``FACTOR_FAMILIES``): each world's 3D AP@0.5
     moderate at 0 curtains over the five models (mean and 95 % t-interval), its retention of the same model's held-out
     test AP (seed by seed) and the paired difference to it."""
-    def folder(pattern: Path | str, seed: int) -> Path:
-        return Path(str(pattern).format(seed=seed, suffix=f"_s{seed}" if seed else ""))
-
     def ap(pattern: Path | str, metric: str) -> list[float]:
-        return [read_sweep(folder(pattern, s) / "sweep_test.csv")[0][metric] for s in seeds]
+        return [read_sweep(_family_folder(pattern, s) / "sweep_test.csv")[0][metric] for s in seeds]
 
     test, suffix, unseen, what = FACTOR_FAMILIES[family]
     worlds = [("test (held-out; the reference)", test)] + [(f"factor_{f}", RUNS / f"factor_{f}_{suffix}") for f in UNSEEN_FACTORS]
@@ -500,7 +505,7 @@ def factors_report(family: str = "v3", seeds: tuple[int, ...] = tuple(range(5)))
     lines = [f"3D AP@0.5 moderate at 0 curtains, {what} (seeds {list(seeds)}); mean [95 % t-interval]",
              "", "| world | R11 | R40 | retention of the test AP (R11) | minus the test AP (R11, paired) |", "|---|---|---|---|---|"]
     for name, pattern in worlds:
-        if not all((folder(pattern, s) / "sweep_test.csv").is_file() for s in seeds):
+        if not all((_family_folder(pattern, s) / "sweep_test.csv").is_file() for s in seeds):
             lines.append(f"| {name} | not run | | | |")
             continue
         a, b = ap(pattern, r11), ap(pattern, r40)

@@ -7,7 +7,8 @@
 # (compare.txt). The one-process schedule's unseen runs used curtain memory, so its unseen rows are left out.
 # `compare.sh v5_` compares the same families on the v5 worlds (v5_ddp2_vkitti, v5_schedule2_vkitti; compare_v5.txt).
 cd "$(dirname "$0")/../../.." && here=results/streets/schedule2 prefix=${1:-}
-python - "$prefix" > $here/compare${prefix:+_${prefix%_}}.txt <<'PY'
+out=$here/compare${prefix:+_${prefix%_}}.txt
+python - "$prefix" > $out <<'PY'
 import sys
 from pathlib import Path
 sys.path.insert(0, "benchmarks")
@@ -69,4 +70,4 @@ for metric in ("R11", "R40"):
             a, b = values[base].get(row, []), values[new][row]
             print(f"    {row:<26}{welch(b, a) if len(a) > 1 and len(b) > 1 else 'n/a (fewer than two seeds)'}")
 PY
-cat $here/compare${prefix:+_${prefix%_}}.txt
+cat $out
