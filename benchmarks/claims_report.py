@@ -127,15 +127,29 @@ def claim_planners(g: dict[str, Group], key: str, title: str) -> Verdict:
     return Verdict(title, all(d.gain for d in diffs.values()), numbers, any(d.provisional for d in diffs.values()))
 
 
-def claim_below(g: dict[str, Group], family: str, key: str, title: str, half: bool = False) -> Verdict:
-    """The main model above ``family`` after 3 curtains by a real margin (``half``: and ``family`` below half of it)."""
-    ours, theirs = at(g["dp3"], 3, key), at(g[family], 3, key)
+def claim_offline(g: dict[str, Group], key: str, title: str) -> Verdict:
+    """The offline model (curtains from frozen initial weights, tested with 3) below the main model after 3 curtains
+    by a real margin and below half its AP (a collapse)."""
+    ours, theirs = at(g["dp3"], 3, key), at(g["offline"], 3, key)
     if not ours or not theirs:
         return Verdict(title, None)
     d = diff(ours, theirs)
-    ok = d.gain and (not half or mean_std(theirs)[0] < 0.5 * mean_std(ours)[0])
-    return Verdict(title, ok, f"{label(key)} after 3 curtains: main model {fmt(ours)}, {family} {fmt(theirs)}; main − {family} {d}"
-                   + (" (collapse = a real drop to below half the main model's AP)" if half else ""), d.provisional)
+    ok = d.gain and mean_std(theirs)[0] < 0.5 * mean_std(ours)[0]
+    return Verdict(title, ok, f"{label(key)} after 3 curtains: main model {fmt(ours)}, offline {fmt(theirs)}; main − offline {d}"
+                   " (collapse = a real drop to below half the main model's AP)", d.provisional)
+
+
+def claim_single_beam(g: dict[str, Group], key: str, title: str) -> Verdict:
+    """The single-beam-only model on what it was trained for (0 curtains) below the main model after one DP curtain by
+    a real margin: the paper's Table 1, row 2 against row 3, and the issue's target. The model meets curtains only
+    out of its training distribution, so its AP after curtains is shown, never judged."""
+    ours, theirs = at(g["dp3"], 1, key), at(g["sb_only"], 0, key)
+    if not ours or not theirs:
+        return Verdict(title, None)
+    d, d3 = diff(ours, theirs), diff(at(g["dp3"], 3, key), theirs)
+    return Verdict(title, d.gain, f"{label(key)}: main model after 1 curtain {fmt(ours)}, sb_only at 0 curtains {fmt(theirs)}; "
+                   f"main − sb_only {d}; after 3 curtains {fmt(at(g['dp3'], 3, key))}: {d3} (sb_only after 3 DP curtains, "
+                   f"which it never trained with: {fmt(at(g['sb_only'], 3, key))})", d.provisional)
 
 
 def claim_noise(main: Group, noisy: Group, key: str, title: str, same_models: bool = False) -> Verdict:
@@ -167,8 +181,8 @@ def claims(g: dict[str, Group], timing: list[dict[str, str]], key: str) -> list[
     out.append(Verdict(t2, d.gain, f"{label(key)} after 3 / 10 curtains: {series(main, (3, 10), key)}; 3→10 {d}", d.provisional)
                if d else Verdict(t2, None))
     out.append(claim_planners(g, key, "3. DP placement beats every baseline (each trained and tested with its planner, one curtain)"))
-    out.append(claim_below(g, "sb_only", key, "4. a single-beam-only model stays below the curtain model"))
-    out.append(claim_below(g, "offline", key, "5. offline (frozen-weights) curtain generation collapses", half=True))
+    out.append(claim_single_beam(g, key, "4. a single-beam-only model stays below the curtain model"))
+    out.append(claim_offline(g, key, "5. offline (frozen-weights) curtain generation collapses"))
     out.append(claim_noise(main, g["eval_noise"], key, "6a. 10 % noise costs little (main model evaluated under noise)", True))
     out.append(claim_noise(main, g["noise10_trained"], key, "6b. 10 % noise costs little (a model trained and tested under noise)"))
     t7 = "7. time grows linearly with the number of curtains"
@@ -194,7 +208,7 @@ def targets(g: dict[str, Group], key: str) -> list[Verdict]:
     d = step(main, 1, 3, key)
     out.append(Verdict(t2, d.gain, f"{series(main, (1, 3), key)}: 1→3 {d}", d.provisional) if d else Verdict(t2, None))
     out.append(claim_planners(g, key, "DP above every baseline by a real margin"))
-    out.append(claim_below(g, "sb_only", key, "the single-beam-only model below the 3-curtain model after 3 curtains"))
+    out.append(claim_single_beam(g, key, "the single-beam-only model at 0 curtains below the main model after one curtain"))
     dp_gain = d.delta if (d := step(main, 0, 1, key)) else None
     bounds = (("eval_oracle", "oracle curtains on the same (DP-trained) models"),
               ("oracle3", "the oracle-trained model with oracle curtains"),

@@ -329,6 +329,27 @@ def test_the_v3_report_judges_by_intervals(tmp_path):
     assert "64.5 [63.5, 65.5]" in text  # the main model after 10 curtains: 64.5 + E5, t(0.975, 4) * 0.79 / sqrt(5) = 0.98
 
 
+def test_the_single_beam_only_model_is_judged_on_the_single_beam_it_was_trained_for():
+    from claims_stats import use_rule
+
+    def group(aps_by_seed):  # seed -> 3D AP@0.5 R11 after 0, 1, ... curtains
+        return {s: [{R.KEY: v} for v in aps] for s, aps in enumerate(aps_by_seed)}
+
+    # the main model gains ~2 with its first curtain; sb_only at 0 curtains is level with it, and collapses only
+    # after DP curtains it never trained with (which must not count for it: the paper's row 2 is single beam only)
+    g = {"dp3": group([[29, 31, 31, 31.5], [30, 32, 32, 32.5], [28, 30, 30, 30.5]]),
+         "sb_only": group([[31, 25, 23, 22], [30, 24, 22, 21], [32, 26, 24, 23]])}
+    use_rule("t95")
+    try:
+        v = R.claim_single_beam(g, R.KEY, "4")
+        g["sb_only"] = group([[25, 20, 19, 18], [26, 21, 20, 19], [24, 19, 18, 17]])  # now 6 below after one curtain
+        below = R.claim_single_beam(g, R.KEY, "4")
+    finally:
+        use_rule("std2")
+    assert v.ok is False and "sb_only at 0 curtains 31.0" in v.numbers and "+0.0" in v.numbers.split("main − sb_only ")[1]
+    assert below.ok is True
+
+
 def test_execute_runs_in_waves_resumes_and_skips_what_lacks_its_inputs(tmp_path, monkeypatch):
     runs = tmp_path / "runs"
     ran = []
