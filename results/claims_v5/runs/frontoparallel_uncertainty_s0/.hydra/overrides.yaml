@@ -1,0 +1,5 @@
+- +experiment=synthetic_frontoparallel_uncertainty
+- trainer=ddp_cpu
+- data.batch_size=1
+- seed=0
+- trainer.max_steps=3000
