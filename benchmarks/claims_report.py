@@ -143,12 +143,12 @@ def claim_single_beam(g: dict[str, Group], key: str, title: str) -> Verdict:
     """The single-beam-only model on what it was trained for (0 curtains) below the main model after one DP curtain by
     a real margin: the paper's Table 1, row 2 against row 3, and the issue's target. The model meets curtains only
     out of its training distribution, so its AP after curtains is shown, never judged."""
-    ours, theirs = at(g["dp3"], 1, key), at(g["sb_only"], 0, key)
-    if not ours or not theirs:
+    ours, ours3, theirs = at(g["dp3"], 1, key), at(g["dp3"], 3, key), at(g["sb_only"], 0, key)
+    if not ours or not ours3 or not theirs:
         return Verdict(title, None)
-    d, d3 = diff(ours, theirs), diff(at(g["dp3"], 3, key), theirs)
+    d = diff(ours, theirs)
     return Verdict(title, d.gain, f"{label(key)}: main model after 1 curtain {fmt(ours)}, sb_only at 0 curtains {fmt(theirs)}; "
-                   f"main − sb_only {d}; after 3 curtains {fmt(at(g['dp3'], 3, key))}: {d3} (sb_only after 3 DP curtains, "
+                   f"main − sb_only {d}; after 3 curtains {fmt(ours3)}: {diff(ours3, theirs)} (sb_only after 3 DP curtains, "
                    f"which it never trained with: {fmt(at(g['sb_only'], 3, key))})", d.provisional)
 
 
