@@ -405,9 +405,8 @@ def runs_section(jobs: dict[str, Job], runs: Path, command: str, at_once: int) -
     its finished runs, or ``ESTIMATE_MIN`` before one has finished."""
     records = {j.name: r for j in jobs.values() if done(j, runs) and (r := record(runs, j.name))}
     by_family: dict[str, list[float]] = {}
-    for j in jobs.values():
-        if j.name in records:
-            by_family.setdefault(j.family, []).append(records[j.name]["wall_s"] / 60)
+    for name, r in records.items():
+        by_family.setdefault(jobs[name].family, []).append(r["wall_s"] / 60)
     estimate = lambda f: round(sum(by_family[f]) / len(by_family[f]), 1) if f in by_family else ESTIMATE_MIN[f]  # noqa: E731
     rows, remaining = [], []
     for j in jobs.values():
