@@ -73,6 +73,17 @@ FACTOR_FAMILIES = {
     "v5": (RUNS / "v5_ddp2_vkitti{suffix}", "v5_ddp2_vkitti{suffix}", RUNS / "unseen_v5_ddp2_vkitti{suffix}",
            "the two-process main job's models on the v5 worlds"),
 }
+#: the training worlds with their KITTI drives' oblique-car shares (results/streets/kitti_headings/table.md, moderate
+#: car-frames: 0001 30.7 %, 0018 0.0 %, 0006 44.4 %, 0020 0.3 %), through each world's angled-parking probability,
+#: read off two generations per world (table_v5_drives.md: avenue 30.5 %, oldtown 0.5 %, suburb 45.1 %; arterial's
+#: 4.9 % are crossing cars, already at probability 0); their own data folder, since the worlds differ from v5's
+DRIVE_PARKING = [
+    "data.train_dataset.root=${paths.data_dir}/synthetic_v5_drives/${relief.name}",
+    "+data.prepare.splits.avenue.generator={angled_parking_prob: 0.37}",
+    "+data.prepare.splits.avenue_val.generator=${data.prepare.splits.avenue.generator}",
+    "data.prepare.splits.oldtown.generator.angled_parking_prob=0.0",
+    "data.prepare.splits.suburb.generator.angled_parking_prob=0.675",
+]
 
 
 def _family_folder(pattern: Path | str, seed: int) -> Path | str:
@@ -423,6 +434,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             plans = [("v4_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(3)]
             plans += [("v5_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(5)]
             plans += [("v5_schedule2_vkitti", seed, schedule, (unseen, memory, errors)) for seed in range(5)]
+            # issue 21 on v5, one change against v5_ddp2_vkitti (§17): each training world with the oblique-car share
+            # of the KITTI drive it stands for, through its angled-parking probability (DRIVE_PARKING), in its own
+            # data folder; the val, test and unseen worlds unchanged
+            plans += [("v5_drives_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, *DRIVE_PARKING], (unseen,))
+                      for seed in range(3)]
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
                 jobs += [(name, "lc_active.train", [*trained, *two_processes, f"seed={seed}", "eval_curtains=3"], None)]
