@@ -350,6 +350,27 @@ def test_the_single_beam_only_model_is_judged_on_the_single_beam_it_was_trained_
     assert below.ok is True
 
 
+def test_noise_costs_little_only_when_the_whole_interval_of_the_drop_is_below_the_bar():
+    from claims_stats import use_rule
+
+    def group(after_3):  # seed -> 3D AP@0.5 R11 after 0..3 curtains (only the last is judged)
+        return {s: [{R.KEY: 0.0}] * 3 + [{R.KEY: v}] for s, v in enumerate(after_3)}
+
+    clean = group([31, 32, 30])  # mean 31, sd 1
+    # mean 28 (drop 3 < 5), sd sqrt(13): Welch standard error sqrt(1/3 + 13/3) = 2.16 on df 2.31, so the upper
+    # bound lies between 3 + t(0.975; 3) * 2.16 = 9.9 and 3 + t(0.975; 2) * 2.16 = 12.3
+    wide = group([29, 31, 24])
+    tight = group([29.5, 30.5, 28.5])  # mean 29.5 (drop 1.5), sd 1: Welch half-width 2.776 * sqrt(2/3) = 2.27
+    use_rule("t95")
+    try:
+        v_wide, v_tight = (R.claim_noise(clean, n, R.KEY, "6b") for n in (wide, tight))
+    finally:
+        use_rule("std2")
+    high = float(v_wide.numbers.split("drop +3.0 (95 % interval [")[1].split(",")[1].split("]")[0])
+    assert v_wide.ok is False and 9.9 < high < 12.3
+    assert v_tight.ok is True and "+3.8]" in v_tight.numbers and "margin +1.2" in v_tight.numbers
+    assert R.claim_noise(clean, wide, R.KEY, "6b").ok is True  # the v2 rule (std2) judges the mean drop
+
 def test_execute_runs_in_waves_resumes_and_skips_what_lacks_its_inputs(tmp_path, monkeypatch):
     runs = tmp_path / "runs"
     ran = []

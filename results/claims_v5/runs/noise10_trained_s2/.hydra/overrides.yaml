@@ -1,0 +1,6 @@
+- +experiment=synthetic_noise10
+- eval_curtains=3
+- trainer=ddp_cpu
+- data.batch_size=1
+- seed=2
+- trainer.max_steps=3000
