@@ -47,7 +47,7 @@ from omegaconf import OmegaConf
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from claims_plan import BASELINES  # noqa: E402
-from claims_stats import paired, read_sweep, t_interval  # noqa: E402
+from claims_stats import paired, read_sweep, seed_family, t_interval, welch, world_rows  # noqa: E402
 from common import compose_config  # noqa: E402
 
 from lc_active.data.relief import beam_height_above_road  # noqa: E402
@@ -532,6 +532,29 @@ def factors_report(family: str = "v3", seeds: tuple[int, ...] = tuple(range(5)))
     return "\n".join(lines) + "\n"
 
 
+def compare_families(base: str, new: str, seeds: list[int], runs: Path = RUNS) -> str:
+    """Two model families of ``runs`` (training run ``<family>[_s<seed>]``, its unseen-world run ``unseen_<...>``)
+    over the seeds both have done: 3D AP@0.5 moderate after 0 / 1 / 3 DP curtains on the held-out test and the unseen
+    world, the retention (unseen / test at 0 curtains) and one curtain's gain on each; mean [95 % t-interval] over
+    seeds, the difference ``new - base`` by Welch (different models)."""
+    families = {f: {s: sweeps for s, *sweeps in seed_family(runs, f, ("unseen",), seeds)} for f in (base, new)}
+    done = sorted(set(families[base]) & set(families[new]))
+    if not done:
+        raise SystemExit(f"no seed of {seeds} has both {base} and {new} with their unseen runs done (under {runs})")
+    lines = [f"`{new}` against `{base}`, seeds {done}: 3D AP@0.5 moderate, mean [95 % t-interval] over seeds "
+             "(one seed: its value); difference: Welch"]
+    for metric in ("R11", "R40"):
+        key = f"3d/moderate/iou0.5/{metric}"
+        rows = [world_rows([families[f][s][0] for s in done], [families[f][s][1] for s in done], key) for f in (base, new)]
+        lines += ["", f"| {metric} | `{base}` | `{new}` | difference | per seed (`{new}`) |", "|---|---|---|---|---|"]
+        for row in rows[0]:
+            a, b = rows[0][row], rows[1][row]
+            d = welch(b, a)
+            diff = f"{d.mean:+.1f} [{d.low:+.1f}, {d.high:+.1f}]" + (" real" if d.real else "") if d.known else f"{d.mean:+.1f}"
+            lines.append(f"| {row} | {t_interval(a)} | {t_interval(b)} | {diff} | {' / '.join(f'{x:.1f}' for x in b)} |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="part", required=True)
@@ -546,6 +569,11 @@ def main() -> None:
     r.add_argument("--only", nargs="+", help="these runs only, in this order")
     f = sub.add_parser("factors")
     f.add_argument("--family", choices=list(FACTOR_FAMILIES), default="v3")
+    m = sub.add_parser("compare", help="two model families on the test and the unseen world (Welch)")
+    m.add_argument("base")
+    m.add_argument("new")
+    m.add_argument("--seeds", nargs="+", type=int, default=list(range(5)))
+    m.add_argument("--out", type=Path, help="also write the table here")
     t = sub.add_parser("report")
     t.add_argument("--presets", nargs="+", default=["vkitti", "kitti", "flat"])
     args = p.parse_args()
@@ -554,6 +582,12 @@ def main() -> None:
     if args.part == "factors":
         text = factors_report(args.family)
         (OUT / ("unseen_factors.md" if args.family == "v3" else f"unseen_factors_{args.family}.md")).write_text(text)
+        return print(text)
+    if args.part == "compare":
+        text = compare_families(args.base, args.new, args.seeds)
+        if args.out:
+            args.out.parent.mkdir(parents=True, exist_ok=True)
+            args.out.write_text(text)
         return print(text)
     if args.part == "report":
         text = report(args.presets)

@@ -84,3 +84,8 @@ for world in test unseen; do
     --subsets aligned oblique seen near --label "4500 steps: the main job (long_frozen) against per-object rotation (objects_long), seeds 0-2, $world world" \
     > $here/summary_long_$world.txt
 done
+# v5: the two-process main job (v5_ddp2_vkitti) against the same job on training worlds with each KITTI drive's
+# oblique share (v5_drives_ddp2_vkitti, results/streets.md §17), seed 0, on the test and the unseen world
+for m in v5_ddp2_vkitti v5_drives_ddp2_vkitti; do
+  for world in test unseen; do diagnose results/streets/runs/$m/checkpoints/last.ckpt $world $here/${m}_$world.txt; done
+done
