@@ -85,7 +85,17 @@ for world in test unseen; do
     > $here/summary_long_$world.txt
 done
 # v5: the two-process main job (v5_ddp2_vkitti) against the same job on training worlds with each KITTI drive's
-# oblique share (v5_drives_ddp2_vkitti, results/streets.md §17), seed 0, on the test and the unseen world
-for m in v5_ddp2_vkitti v5_drives_ddp2_vkitti; do
-  for world in test unseen; do diagnose results/streets/runs/$m/checkpoints/last.ckpt $world $here/${m}_$world.txt; done
+# oblique share (v5_drives_ddp2_vkitti, results/streets.md §17), seeds 0-2, on the test and the unseen world
+for s in 0 1 2; do
+  for m in v5_ddp2_vkitti v5_drives_ddp2_vkitti; do
+    run=$m$([ $s = 0 ] || echo _s$s)
+    [ -s results/streets/runs/$run/sweep_test.csv ] || continue
+    for world in test unseen; do diagnose results/streets/runs/$run/checkpoints/last.ckpt $world $here/${m}_s${s}_$world.txt; done
+  done
+done
+for world in test unseen; do
+  ls $here/v5_drives_ddp2_vkitti_s2_$world.txt > /dev/null 2>&1 || continue
+  python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds v5_ddp2_vkitti v5_drives_ddp2_vkitti \
+    --seeds 0 1 2 --subsets aligned oblique seen --label "v5 main job against per-drive parking shares, seeds 0-2, $world world" \
+    > $here/summary_v5_drives_$world.txt
 done

@@ -1,0 +1,12 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- data.train_dataset.root=${paths.data_dir}/synthetic_v5_drives/${relief.name}
+- '+data.prepare.splits.avenue.generator={angled_parking_prob: 0.37}'
+- +data.prepare.splits.avenue_val.generator=${data.prepare.splits.avenue.generator}
+- data.prepare.splits.oldtown.generator.angled_parking_prob=0.0
+- data.prepare.splits.suburb.generator.angled_parking_prob=0.675
+- trainer=ddp_cpu
+- data.batch_size=1
+- trainer.max_steps=3000
+- seed=1
+- eval_curtains=3
