@@ -5,6 +5,7 @@
     python benchmarks/streets.py runs     [--presets vkitti kitti flat] [--jobs 2] [--only NAME ...]  # resumable
     python benchmarks/streets.py report                                   # results/streets/tables.md from the runs
     python benchmarks/streets.py factors  [--family v3 v5]                # results/streets/unseen_factors[_v5].md
+    python benchmarks/streets.py compare  BASE NEW [--seeds 0 1 2] [--out FILE]  # two model families, test + unseen
 
 ``pose`` samples the rig and the road of ``--frames`` street layouts per preset (no rendering) and prints the
 body's pitch and roll against gravity (road slope + body attitude; KITTI's OXTS measures these) and the height of a
@@ -506,6 +507,11 @@ def report(presets: list[str]) -> str:
 
 
 
+def _difference(d) -> str:
+    """A difference's mean with its 95 % interval (``+1.2 [+0.3, +2.1] real``), or its mean alone if unknown."""
+    return f"{d.mean:+.1f} [{d.low:+.1f}, {d.high:+.1f}]" + (" real" if d.real else "") if d.known else f"{d.mean:+.1f}"
+
+
 def factors_report(family: str = "v3", seeds: tuple[int, ...] = tuple(range(5))) -> str:
     """Markdown table of the ``factor_*`` runs of one model ``family`` (``FACTOR_FAMILIES``): each world's 3D AP@0.5
     moderate at 0 curtains over the five models (mean and 95 % t-interval), its retention of the same model's held-out
@@ -526,8 +532,7 @@ def factors_report(family: str = "v3", seeds: tuple[int, ...] = tuple(range(5)))
             continue
         a, b = ap(pattern, r11), ap(pattern, r40)
         ret = t_interval([100 * x / y for x, y in zip(a, ref)])
-        d = paired(a, ref)
-        diff = f"{d.mean:+.1f} [{d.low:+.1f}, {d.high:+.1f}]" + (" real" if d.real else "") if d.known else f"{d.mean:+.1f}"
+        diff = _difference(paired(a, ref))
         lines.append(f"| {name} | {t_interval(a)} | {t_interval(b)} | {ret} % | {diff} |")
     return "\n".join(lines) + "\n"
 
@@ -549,8 +554,7 @@ def compare_families(base: str, new: str, seeds: list[int], runs: Path = RUNS) -
         lines += ["", f"| {metric} | `{base}` | `{new}` | difference | per seed (`{new}`) |", "|---|---|---|---|---|"]
         for row in rows[0]:
             a, b = rows[0][row], rows[1][row]
-            d = welch(b, a)
-            diff = f"{d.mean:+.1f} [{d.low:+.1f}, {d.high:+.1f}]" + (" real" if d.real else "") if d.known else f"{d.mean:+.1f}"
+            diff = _difference(welch(b, a))
             lines.append(f"| {row} | {t_interval(a)} | {t_interval(b)} | {diff} | {' / '.join(f'{x:.1f}' for x in b)} |")
     return "\n".join(lines) + "\n"
 
