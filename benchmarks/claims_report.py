@@ -160,13 +160,9 @@ def claim_noise(main: Group, noisy: Group, key: str, title: str, same_models: bo
     if not clean or not n:
         return Verdict(title, None)
     d = diff(clean, n, paired_seeds=same_models)
-    if isinstance(d, IntervalDiff) and d.interval.known:  # the t95 rule: the whole interval of the drop is little
-        holds, rule = d.interval.high < NOISE_COST, f"little = the drop's 95 % interval below {NOISE_COST:.0f} points"
-        margin = NOISE_COST - d.interval.high
-    else:
-        holds, rule, margin = d.delta < NOISE_COST, f"little = under {NOISE_COST:.0f} points", NOISE_COST - d.delta
-    return Verdict(title, holds, f"{label(key)} after 3 curtains: clean {fmt(clean)}, noisy {fmt(n)}; drop {d} "
-                   f"({rule}; margin {margin:+.1f})", d.provisional)
+    return Verdict(title, d.upper < NOISE_COST, f"{label(key)} after 3 curtains: clean {fmt(clean)}, noisy {fmt(n)}; drop {d} "
+                   f"(little = {d.upper_what} of the drop under {NOISE_COST:.0f} points; margin {NOISE_COST - d.upper:+.1f})",
+                   d.provisional)
 
 
 def claims(g: dict[str, Group], timing: list[dict[str, str]], key: str) -> list[Verdict]:

@@ -63,10 +63,13 @@ def fmt_std(values: list[float]) -> str:
 
 
 class Judged:
-    """A difference ``delta`` with a verdict ``real`` (each rule's class defines both): a gain or a loss is real."""
+    """A difference ``delta`` with a verdict ``real`` (each rule's class defines both): a gain or a loss is real.
+    ``upper`` is the most the difference can be by the rule, ``upper_what`` says what it is (for a bar: ``upper < bar``)."""
 
     delta: float
     real: bool
+    upper: float
+    upper_what: str
 
     @property
     def gain(self) -> bool:
@@ -89,6 +92,13 @@ class Diff(Judged):
     def real(self) -> bool:
         """Exceeds twice the larger std (with no spread known: any difference, provisionally)."""
         return abs(self.delta) > 2 * self.spread if self.spread is not None else self.delta != 0
+
+    #: what :attr:`upper` is, for a report: the v2 rule judges a bar (``upper < bar``) on the mean
+    upper_what = "the mean"
+
+    @property
+    def upper(self) -> float:
+        return self.delta
 
     def __str__(self) -> str:
         if self.spread is None:
@@ -237,6 +247,16 @@ class IntervalDiff(Judged):
     @property
     def real(self) -> bool:
         return self.interval.real if self.interval.known else self.delta != 0
+
+    @property
+    def upper(self) -> float:
+        """The most the difference can be: its interval's upper bound (the mean while the interval is unknown); a
+        bar ``upper < bar`` then holds over the whole interval."""
+        return self.interval.high if self.interval.known else self.delta
+
+    @property
+    def upper_what(self) -> str:
+        return "the 95 % interval" if self.interval.known else "the mean"
 
     def __str__(self) -> str:
         i = self.interval

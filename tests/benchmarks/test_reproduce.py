@@ -371,6 +371,7 @@ def test_noise_costs_little_only_when_the_whole_interval_of_the_drop_is_below_th
     assert v_tight.ok is True and "+3.8]" in v_tight.numbers and "margin +1.2" in v_tight.numbers
     assert R.claim_noise(clean, wide, R.KEY, "6b").ok is True  # the v2 rule (std2) judges the mean drop
 
+
 def test_execute_runs_in_waves_resumes_and_skips_what_lacks_its_inputs(tmp_path, monkeypatch):
     runs = tmp_path / "runs"
     ran = []
