@@ -1,7 +1,7 @@
 """Streets as they are: what each relief preset does to the world the sensors see (issue: road relief, a tilting rig).
 
     python benchmarks/streets.py pose     [--frames 2000]              # pose / relief statistics against the sources
-    python benchmarks/streets.py coverage [--presets flat vkitti kitti] [--worlds test unseen]
+    python benchmarks/streets.py coverage [--presets flat vkitti kitti] [--worlds test unseen] [--data v5 v6]
     python benchmarks/streets.py runs     [--presets vkitti kitti flat] [--jobs 2] [--only NAME ...]  # resumable
     python benchmarks/streets.py report                                   # results/streets/tables.md from the runs
     python benchmarks/streets.py factors  [--family v3 v5]                # results/streets/unseen_factors[_v5].md
@@ -16,7 +16,8 @@ body-horizontal beam 0.3 m below the camera above the road straight ahead at 20 
 moderate cars (KITTI: 2D height > 25 px at native resolution, occlusion <= 1, truncation <= 0.3): the share with at
 least 3 single-beam points and with at least 3 points of the 64-beam LiDAR, by distance; and the share whose box
 leaves the detector's z-range [-3, 1] m (ego frame) or whose centre leaves the post-processing range [-2.2, 0.8] m.
-Outputs go to ``results/streets/{pose,coverage_<preset>_<world>}.txt``.
+``--data v6`` measures the candidate data version ``LAYOUT_V6`` instead of the default (v5).
+Outputs go to ``results/streets/{pose,coverage_<preset>_<world>[_v6]}.txt``.
 
 ``runs`` trains, per preset, the DP main job (``dp``), the single-beam-only (``sb``) and the 64-beam-only (``mb64``)
 models at the main job's budget (1500 steps), and evaluates the DP model with ground-truth curtains
@@ -86,6 +87,22 @@ DRIVE_PARKING = [
     "data.prepare.splits.suburb.generator.angled_parking_prob=0.675",
 ]
 
+#: the street layout's knobs that published figures contradict (docs/streets.md, "The street layout"), set from them:
+#: pedestrians zero-inflated as KITTI's labels (0.60 per frame, 23.8 % of frames with any; the share of streets with
+#: any and the count fit on 600 layouts, results/streets/pedestrians/), the old town two-way with parking on both sides
+#: as RASt 06 sizes it ((4.5..6.5 m lanes + 2 x 2.0 m parking) / 2), the suburb's sidewalks RASt 06's residential
+#: 2.1-2.5 m; every world takes the pedestrians (val, test and unseen too); their own data folder
+LAYOUT_V6 = [
+    "data.train_dataset.root=${paths.data_dir}/synthetic_v6/${relief.name}",
+    "+data.prepare.generator.pedestrian_prob=0.3",
+    "data.prepare.generator.pedestrians=[1,11]",
+    "data.prepare.splits.oldtown.generator.road_half_width=[4.25,5.25]",
+    "data.prepare.splits.suburb.generator.sidewalk_width=[2.1,2.5]",
+]
+
+#: the data versions ``coverage`` can measure: their overrides of conf/data/synthetic.yaml (v5 is the default)
+DATA_VERSIONS = {"v5": [], "v6": LAYOUT_V6}
+
 
 def _family_folder(pattern: Path | str, seed: int) -> Path | str:
     """One seed's folder (or name) of a ``FACTOR_FAMILIES`` pattern."""
@@ -152,11 +169,12 @@ def moderate(scene) -> torch.Tensor:
     return car & (height > 25) & (scene.occluded <= 1) & (scene.truncated <= 0.3)
 
 
-def coverage(preset: str, world: str) -> str:
-    """The coverage table of ``preset``'s ``world`` (see the module docstring)."""
+def coverage(preset: str, world: str, data: list[str] = ()) -> str:
+    """The coverage table of ``preset``'s ``world`` (see the module docstring); ``data``: overrides of the data
+    version (e.g. ``LAYOUT_V6``; none: the default)."""
     scratch = Path("/tmp/lc_streets")
     cfg = compose_config(["+experiment=synthetic_unseen_factors", f"relief={preset}", f"data.test_dataset.worlds=[{world}]",
-                          f"data.prepare.read=[[{world}]]"], scratch)  # generate only the world measured
+                          f"data.prepare.read=[[{world}]]", *data], scratch)  # generate only the world measured
     instantiate(cfg.data.prepare)()
     data = instantiate(cfg.data)
     data.setup("test")
@@ -440,6 +458,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # data folder; the val, test and unseen worlds unchanged
             plans += [("v5_drives_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, *DRIVE_PARKING], (unseen,))
                       for seed in range(3)]
+            # issue 21 on v5, the next data version (§18): the street layout's knobs that published figures contradict,
+            # set from them (LAYOUT_V6), against v5_ddp2_vkitti; each world's own test and unseen frames
+            unseen6, errors6 = ((name, experiment, [*extra, *LAYOUT_V6]) for name, experiment, extra in (unseen, errors))
+            plans += [("v6_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, *LAYOUT_V6], (unseen6, errors6))
+                      for seed in range(5)]
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
                 jobs += [(name, "lc_active.train", [*trained, *two_processes, f"seed={seed}", "eval_curtains=3"], None)]
@@ -567,6 +590,7 @@ def main() -> None:
     c = sub.add_parser("coverage")
     c.add_argument("--presets", nargs="+", default=list(PRESETS))
     c.add_argument("--worlds", nargs="+", default=["test"])
+    c.add_argument("--data", choices=sorted(DATA_VERSIONS), default="v5", help="the data version (default: v5, the default data)")
     r = sub.add_parser("runs")
     r.add_argument("--presets", nargs="+", default=["vkitti", "kitti", "flat"])
     r.add_argument("--jobs", type=int, default=2)
@@ -606,8 +630,9 @@ def main() -> None:
     else:
         for preset in args.presets:
             for world in args.worlds:
-                text = coverage(preset, world)
-                (OUT / f"coverage_{preset}_{world}.txt").write_text(text)
+                text = coverage(preset, world, DATA_VERSIONS[args.data])
+                suffix = "" if args.data == "v5" else f"_{args.data}"
+                (OUT / f"coverage_{preset}_{world}{suffix}.txt").write_text(text)
                 print(text)
 
 

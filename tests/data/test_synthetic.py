@@ -189,6 +189,31 @@ def test_ensure_generates_once_and_refuses_other_parameters(tmp_path, capsys):
         ensure_synthetic_dataset(tmp_path / "r", {"a": {"frames": 1, "seed": 0}}, {"scale": 0.25}, read=[["a"], ["c"]])
 
 
+def test_a_manifest_written_before_a_field_was_added_matches_at_the_fields_default(tmp_path, capsys):
+    splits = {"a": {"frames": 1, "seed": 0}}
+    ensure_synthetic_dataset(tmp_path, splits, {"scale": 0.25})
+    manifest = tmp_path / "manifest_a.json"
+    old = json.loads(manifest.read_text())
+    del old["generator"]["pedestrian_prob"]  # as every split made before the knob existed
+    manifest.write_text(json.dumps(old))
+    capsys.readouterr()
+    ensure_synthetic_dataset(tmp_path, splits, {"scale": 0.25})
+    assert "Generating" not in capsys.readouterr().out
+    with pytest.raises(ValueError, match="other parameters"):
+        ensure_synthetic_dataset(tmp_path, splits, {"scale": 0.25, "pedestrian_prob": 0.3})
+
+
+def test_the_share_of_streets_with_pedestrians_is_pedestrian_prob():
+    def with_pedestrians(cfg, n=400):
+        return np.array([any(o.name == "Pedestrian" for o in _layout(np.random.default_rng([7, i]), cfg)[0]) for i in range(n)])
+
+    always = with_pedestrians(GeneratorConfig(pedestrians=(1, 11), pedestrian_prob=1.0)).mean()
+    assert always > 0.9  # a street that draws pedestrians can still find no free spot for them, rarely
+    assert not with_pedestrians(GeneratorConfig(pedestrians=(1, 11), pedestrian_prob=0.0), 100).any()
+    share = with_pedestrians(GeneratorConfig(pedestrians=(1, 11), pedestrian_prob=0.3)).mean()
+    assert abs(share - 0.3 * always) < 4 * 0.023  # binomial sd of 400 streets at 0.3: 2.3 points
+
+
 def test_a_single_beam_at_lidar_height_sees_only_the_cabin_of_a_car():
     """Cars are body + cabin + wheels: at 1.35 m above the ground (0.3 m below the camera) only the cabin,
     at most 60% of the car's length and away from its ends, is there, while the body reaches the ends."""

@@ -110,7 +110,8 @@ class GeneratorConfig:
     truck_length: tuple[float, float] = (6.0, 9.0)
     truck_width: tuple[float, float] = (2.3, 2.6)
     truck_height: tuple[float, float] = (2.8, 3.6)
-    pedestrians: tuple[int, int] = (0, 6)
+    pedestrians: tuple[int, int] = (0, 6)  # per street that has any (see pedestrian_prob)
+    pedestrian_prob: float = 1.0  # chance that a street has pedestrians at all (1: every street draws a count)
     poles: tuple[int, int] = (2, 8)
     trees: tuple[int, int] = (0, 8)
     building_prob: float = 0.7  # per street-side segment: building, else wall (wall_prob), else open
@@ -358,7 +359,9 @@ def _layout(rng, cfg: GeneratorConfig) -> tuple[list[_Object], _Street]:
         car.x, car.y = to_ego(u(10.0, 0.8 * cfg.max_forward), u(-wr, wr))
         car.yaw = float(wrap_angle(torch.tensor(phi + rng.choice([-1, 1]) * math.pi / 2 + u(-0.3, 0.3))))
         add(car)
-    for _ in range(rng.integers(cfg.pedestrians[0], cfg.pedestrians[1] + 1)):
+    # at probability 1 no number is drawn, so the streets of data made before this knob come out the same
+    with_pedestrians = cfg.pedestrian_prob >= 1.0 or u() < cfg.pedestrian_prob
+    for _ in range(rng.integers(cfg.pedestrians[0], cfg.pedestrians[1] + 1) if with_pedestrians else 0):
         side = rng.choice([-1, 1])
         on_road = u() < 0.2
         lat = u(-wr, wr) if on_road else side * u(wr + 0.3, wr + sw - 0.3)
@@ -904,6 +907,15 @@ def world_generator(generator: dict | None, relief: dict | None = None, override
     return GeneratorConfig(**{**(generator or {}), **(relief or {}), **(overrides or {})})
 
 
+def _recorded_generator(manifest: dict) -> dict | None:
+    """A manifest's generator fields, with the fields added to :class:`GeneratorConfig` after it was written at
+    their defaults (a field is only added with a default that generates what the generator made before it)."""
+    recorded = manifest.get("generator")
+    if not isinstance(recorded, dict):
+        return recorded
+    return {**json.loads(json.dumps(asdict(GeneratorConfig()))), **recorded}
+
+
 def _generate_split(root: str, frames: int, seed: int, cfg: GeneratorConfig, world: str, variation: str, progress: bool) -> dict:
     """One split, removed again if its generation fails or is interrupted (a worker process's job)."""
     torch.set_num_threads(1)
@@ -965,7 +977,7 @@ def ensure_synthetic_dataset(
         manifest = _manifest_path(root, world)
         if manifest.is_file():
             have = json.loads(manifest.read_text())
-            same = (have.get("generator"), have.get("frames"), have.get("seed")) == (wanted_gen, int(spec["frames"]), int(spec["seed"]))
+            same = (_recorded_generator(have), have.get("frames"), have.get("seed")) == (wanted_gen, int(spec["frames"]), int(spec["seed"]))
             if same:
                 extrinsics = extrinsics_path(root, world, variation)
                 if not extrinsics.is_file():  # a split made before the poses were written: add them (no re-rendering)
