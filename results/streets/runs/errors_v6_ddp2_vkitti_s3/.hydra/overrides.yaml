@@ -1,0 +1,11 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=/work/main/results/streets/runs/v6_ddp2_vkitti_s3/checkpoints/last.ckpt
+- planner=oracle_errors
+- data.train_dataset.root=${paths.data_dir}/synthetic_v6/${relief.name}
+- +data.prepare.generator.pedestrian_prob=0.3
+- data.prepare.generator.pedestrians=[1,11]
+- data.prepare.splits.oldtown.generator.road_half_width=[4.25,5.25]
+- data.prepare.splits.suburb.generator.sidewalk_width=[2.1,2.5]

@@ -1,0 +1,12 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- data.train_dataset.root=${paths.data_dir}/synthetic_v6/${relief.name}
+- +data.prepare.generator.pedestrian_prob=0.3
+- data.prepare.generator.pedestrians=[1,11]
+- data.prepare.splits.oldtown.generator.road_half_width=[4.25,5.25]
+- data.prepare.splits.suburb.generator.sidewalk_width=[2.1,2.5]
+- trainer=ddp_cpu
+- data.batch_size=1
+- trainer.max_steps=3000
+- seed=3
+- eval_curtains=3
