@@ -463,6 +463,10 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             unseen6, errors6 = ((name, experiment, [*extra, *LAYOUT_V6]) for name, experiment, extra in (unseen, errors))
             plans += [("v6_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, *LAYOUT_V6], (unseen6, errors6))
                       for seed in range(5)]
+            # issue 21 on v5, one change against v5_ddp2_vkitti (§19): SECOND's global augmentation (rotation U[-45, 45]
+            # degrees, scaling, mirror), which stalled the one-process job at 1500 steps before BatchNorm was frozen (§6)
+            plans += [("v5_aug_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, "augmentation=second"], (unseen,))
+                      for seed in range(3)]
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
                 jobs += [(name, "lc_active.train", [*trained, *two_processes, f"seed={seed}", "eval_curtains=3"], None)]
