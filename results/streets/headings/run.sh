@@ -99,3 +99,16 @@ for world in test unseen; do
     --seeds 0 1 2 --subsets aligned oblique seen --label "v5 main job against per-drive parking shares, seeds 0-2, $world world" \
     > $here/summary_v5_drives_$world.txt
 done
+# v5: the two-process main job against the same job with SECOND's global augmentation (v5_aug_ddp2_vkitti,
+# results/streets.md §19), seeds 0-2, on the test and the unseen world
+for s in 0 1 2; do
+  run=v5_aug_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
+  [ -s results/streets/runs/$run/sweep_test.csv ] || continue
+  for world in test unseen; do diagnose results/streets/runs/$run/checkpoints/last.ckpt $world $here/v5_aug_ddp2_vkitti_s${s}_$world.txt; done
+done
+for world in test unseen; do
+  ls $here/v5_aug_ddp2_vkitti_s2_$world.txt > /dev/null 2>&1 || continue
+  python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds v5_ddp2_vkitti v5_aug_ddp2_vkitti \
+    --seeds 0 1 2 --subsets aligned oblique seen --label "v5 main job against SECOND's global augmentation, seeds 0-2, $world world" \
+    > $here/summary_v5_aug_$world.txt
+done
