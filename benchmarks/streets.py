@@ -169,12 +169,12 @@ def moderate(scene) -> torch.Tensor:
     return car & (height > 25) & (scene.occluded <= 1) & (scene.truncated <= 0.3)
 
 
-def coverage(preset: str, world: str, data: list[str] = ()) -> str:
-    """The coverage table of ``preset``'s ``world`` (see the module docstring); ``data``: overrides of the data
-    version (e.g. ``LAYOUT_V6``; none: the default)."""
+def coverage(preset: str, world: str, data_version: list[str] = ()) -> str:
+    """The coverage table of ``preset``'s ``world`` (see the module docstring); ``data_version``: the overrides of a
+    data version (``DATA_VERSIONS``; none: the default)."""
     scratch = Path("/tmp/lc_streets")
     cfg = compose_config(["+experiment=synthetic_unseen_factors", f"relief={preset}", f"data.test_dataset.worlds=[{world}]",
-                          f"data.prepare.read=[[{world}]]", *data], scratch)  # generate only the world measured
+                          f"data.prepare.read=[[{world}]]", *data_version], scratch)  # generate only the world measured
     instantiate(cfg.data.prepare)()
     data = instantiate(cfg.data)
     data.setup("test")

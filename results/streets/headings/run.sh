@@ -84,31 +84,23 @@ for world in test unseen; do
     --subsets aligned oblique seen near --label "4500 steps: the main job (long_frozen) against per-object rotation (objects_long), seeds 0-2, $world world" \
     > $here/summary_long_$world.txt
 done
-# v5: the two-process main job (v5_ddp2_vkitti) against the same job on training worlds with each KITTI drive's
-# oblique share (v5_drives_ddp2_vkitti, results/streets.md §17), seeds 0-2, on the test and the unseen world
-for s in 0 1 2; do
-  for m in v5_ddp2_vkitti v5_drives_ddp2_vkitti; do
-    run=$m$([ $s = 0 ] || echo _s$s)
-    [ -s results/streets/runs/$run/sweep_test.csv ] || continue
-    for world in test unseen; do diagnose results/streets/runs/$run/checkpoints/last.ckpt $world $here/${m}_s${s}_$world.txt; done
+against_v5_main() {  # against_v5_main FAMILY TAG LABEL: seeds 0-2 of FAMILY and of v5_ddp2_vkitti on the test and unseen
+  # world, then their aligned / oblique / seen split side by side (summary_v5_TAG_<world>.txt)
+  for s in 0 1 2; do
+    for m in v5_ddp2_vkitti $1; do
+      run=$m$([ $s = 0 ] || echo _s$s)
+      [ -s results/streets/runs/$run/sweep_test.csv ] || continue
+      for world in test unseen; do diagnose results/streets/runs/$run/checkpoints/last.ckpt $world $here/${m}_s${s}_$world.txt; done
+    done
   done
-done
-for world in test unseen; do
-  ls $here/v5_drives_ddp2_vkitti_s2_$world.txt > /dev/null 2>&1 || continue
-  python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds v5_ddp2_vkitti v5_drives_ddp2_vkitti \
-    --seeds 0 1 2 --subsets aligned oblique seen --label "v5 main job against per-drive parking shares, seeds 0-2, $world world" \
-    > $here/summary_v5_drives_$world.txt
-done
-# v5: the two-process main job against the same job with SECOND's global augmentation (v5_aug_ddp2_vkitti,
-# results/streets.md §19), seeds 0-2, on the test and the unseen world
-for s in 0 1 2; do
-  run=v5_aug_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
-  [ -s results/streets/runs/$run/sweep_test.csv ] || continue
-  for world in test unseen; do diagnose results/streets/runs/$run/checkpoints/last.ckpt $world $here/v5_aug_ddp2_vkitti_s${s}_$world.txt; done
-done
-for world in test unseen; do
-  ls $here/v5_aug_ddp2_vkitti_s2_$world.txt > /dev/null 2>&1 || continue
-  python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds v5_ddp2_vkitti v5_aug_ddp2_vkitti \
-    --seeds 0 1 2 --subsets aligned oblique seen --label "v5 main job against SECOND's global augmentation, seeds 0-2, $world world" \
-    > $here/summary_v5_aug_$world.txt
-done
+  for world in test unseen; do
+    ls $here/$1_s2_$world.txt > /dev/null 2>&1 || continue
+    python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds v5_ddp2_vkitti $1 \
+      --seeds 0 1 2 --subsets aligned oblique seen --label "v5 main job against $3, seeds 0-2, $world world" \
+      > $here/summary_v5_$2_$world.txt
+  done
+}
+# v5: the two-process main job against the same job on training worlds with each KITTI drive's oblique share
+# (v5_drives_ddp2_vkitti, results/streets.md §17), and with SECOND's global augmentation (v5_aug_ddp2_vkitti, §19)
+against_v5_main v5_drives_ddp2_vkitti drives "per-drive parking shares"
+against_v5_main v5_aug_ddp2_vkitti aug "SECOND's global augmentation"
