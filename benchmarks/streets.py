@@ -433,7 +433,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # to DP training curtains (as schedule_vkitti above; tested with DP, the schedule's last share being 0, and
             # with DP + memory). Each tested on the unseen world and with the error oracle. Run alone (--jobs 1): each
             # training takes both cores
-            two_processes = ["trainer=ddp_cpu", "data.batch_size=1", "trainer.max_steps=3000"]
+            two_processes = ["trainer=ddp_cpu", "data.batch_size=1"]
+            twice = "trainer.max_steps=3000"  # twice the one-process main job's 1500
             unseen = ("unseen", "+experiment=synthetic_unseen_world", [])
             memory = ("memory", "+experiment=synthetic_3curtains", ["curtain_memory=true"])
             errors = ("errors", "+experiment=synthetic_3curtains", ["planner=oracle_errors"])
@@ -441,7 +442,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                                            ("schedule2_vkitti", schedule, (unseen, memory, errors))):
                 for seed in range(5):
                     name = family + (f"_s{seed}" if seed else "")
-                    jobs += [(name, "lc_active.train", [*trained, *two_processes, f"seed={seed}", "eval_curtains=3"], None)]
+                    jobs += [(name, "lc_active.train", [*trained, *two_processes, twice, f"seed={seed}", "eval_curtains=3"],
+                              None)]
                     jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [experiment, r, *_tested(_last(name)), *extra], name)
                              for prefix, experiment, extra in tests]
             # Every run above read the v3 worlds (re-run them at commit 5a33f71). Issue 21, item 3, one change at a time:
@@ -466,10 +468,16 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # issue 21 on v5, one change against v5_ddp2_vkitti (§19): SECOND's global augmentation (rotation U[-45, 45]
             # degrees, scaling, mirror), which stalled the one-process job at 1500 steps before BatchNorm was frozen (§6)
             plans += [("v5_aug_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, "augmentation=second"], (unseen,))
-                      for seed in range(3)]
+                      for seed in range(5)]
+            # issue 21 on v5 (§20): the same two families at twice the steps (6000), one seed each, a pilot of whether
+            # the augmentation's cost on the aligned cars is the budget's
+            plans += [(family, 0, ["+experiment=synthetic_3curtains", r, *aug, "trainer.max_steps=6000"], (unseen,))
+                      for family, aug in (("v5_long_ddp2_vkitti", []), ("v5_aug_long_ddp2_vkitti", ["augmentation=second"]))]
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
-                jobs += [(name, "lc_active.train", [*trained, *two_processes, f"seed={seed}", "eval_curtains=3"], None)]
+                steps = [] if any(o.startswith("trainer.max_steps=") for o in trained) else [twice]
+                jobs += [(name, "lc_active.train", [*trained, *two_processes, *steps, f"seed={seed}", "eval_curtains=3"],
+                          None)]
                 jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [experiment, r, *_tested(_last(name)), *extra], name)
                          for prefix, experiment, extra in tests]
             # issue 21 on v5: where the retention drop comes from, the unseen world's statistics one at a time
