@@ -469,10 +469,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # degrees, scaling, mirror), which stalled the one-process job at 1500 steps before BatchNorm was frozen (§6)
             plans += [("v5_aug_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, "augmentation=second"], (unseen,))
                       for seed in range(5)]
-            # issue 21 on v5 (§20): the same two families at twice the steps (6000), one seed each, a pilot of whether
-            # the augmentation's cost on the aligned cars is the budget's
-            plans += [(family, 0, ["+experiment=synthetic_3curtains", r, *aug, "trainer.max_steps=6000"], (unseen,))
-                      for family, aug in (("v5_long_ddp2_vkitti", []), ("v5_aug_long_ddp2_vkitti", ["augmentation=second"]))]
+            # issue 21 on v5 (§20): the same two families at twice the steps (6000), two seeds each (all this session's
+            # time holds), a pilot of whether the augmentation's cost on the aligned cars is the budget's
+            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug, "trainer.max_steps=6000"], (unseen,))
+                      for family, aug in (("v5_long_ddp2_vkitti", []), ("v5_aug_long_ddp2_vkitti", ["augmentation=second"]))
+                      for seed in range(2)]
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
                 steps = [] if any(o.startswith("trainer.max_steps=") for o in trained) else [twice]

@@ -84,19 +84,22 @@ for world in test unseen; do
     --subsets aligned oblique seen near --label "4500 steps: the main job (long_frozen) against per-object rotation (objects_long), seeds 0-2, $world world" \
     > $here/summary_long_$world.txt
 done
-against_v5_main() {  # against_v5_main FAMILY TAG LABEL: seeds 0-2 of FAMILY and of v5_ddp2_vkitti on the test and unseen
-  # world, then their aligned / oblique / seen split side by side (summary_v5_TAG_<world>.txt)
-  for s in 0 1 2; do
-    for m in v5_ddp2_vkitti $1; do
-      run=$m$([ $s = 0 ] || echo _s$s)
-      [ -s results/streets/runs/$run/sweep_test.csv ] || continue
-      for world in test unseen; do diagnose results/streets/runs/$run/checkpoints/last.ckpt $world $here/${m}_s${s}_$world.txt; done
+against_v5_main() {  # against_v5_main FAMILY TAG LABEL [BASE]: FAMILY and BASE (default v5_ddp2_vkitti) on the test and
+  # unseen world at the seeds both have done (0-4), then their aligned / oblique / seen split side by side
+  # (summary_v5_TAG_<world>.txt)
+  local base=${4:-v5_ddp2_vkitti} seeds=()
+  for s in 0 1 2 3 4; do
+    local suffix=$([ $s = 0 ] || echo _s$s) both=1
+    for m in $base $1; do
+      [ -s results/streets/runs/$m$suffix/sweep_test.csv ] || { both=0; continue; }
+      for world in test unseen; do diagnose results/streets/runs/$m$suffix/checkpoints/last.ckpt $world $here/${m}_s${s}_$world.txt; done
     done
+    [ $both = 1 ] && seeds+=($s)
   done
+  [ ${#seeds[@]} = 0 ] && return
   for world in test unseen; do
-    ls $here/$1_s2_$world.txt > /dev/null 2>&1 || continue
-    python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds v5_ddp2_vkitti $1 \
-      --seeds 0 1 2 --subsets aligned oblique seen --label "v5 main job against $3, seeds 0-2, $world world" \
+    python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds $base $1 \
+      --seeds ${seeds[@]} --subsets aligned oblique seen --label "$base against $3, seeds ${seeds[*]}, $world world" \
       > $here/summary_v5_$2_$world.txt
   done
 }
@@ -104,3 +107,6 @@ against_v5_main() {  # against_v5_main FAMILY TAG LABEL: seeds 0-2 of FAMILY and
 # (v5_drives_ddp2_vkitti, results/streets.md §17), and with SECOND's global augmentation (v5_aug_ddp2_vkitti, §19)
 against_v5_main v5_drives_ddp2_vkitti drives "per-drive parking shares"
 against_v5_main v5_aug_ddp2_vkitti aug "SECOND's global augmentation"
+# at twice the steps (6000, §20): the main job, and the augmentation against it (one seed each, a pilot)
+against_v5_main v5_long_ddp2_vkitti long6000 "the main job at 6000 steps"
+against_v5_main v5_aug_long_ddp2_vkitti aug_long6000 "SECOND's global augmentation at 6000 steps" v5_long_ddp2_vkitti
