@@ -30,16 +30,20 @@ def summary(pattern: str, worlds: tuple[str, str], subsets: list[str], seeds: li
     a, b = worlds
     subsets = subsets or [subset for subset in SUBSETS if (a, subset) in rows and (b, subset) in rows]  # older printouts lack "all"
     heads = [f"{a}, k=0 R11", f"{b}, k=0 R11", f"{b}/{a}", f"{a}, k=0 R40", f"{b}, k=0 R40", f"{a} +1 curtain R11", f"{b} +1 R11"]
-    widths = [max(w, len(h) + 2) for w, h in zip((20, 20, 13, 20, 20, 22, 18), heads)]  # room for long world names
-    lines = [f"3D AP@0.5 moderate, {label}, mean [95 % t-interval] over seeds",
-             f"{'subset':<8}{'moderate cars':>14}" + "".join(f"{h:>{w}}" for h, w in zip(heads, widths))]
+    table = []
     for subset in subsets:
         t, u = rows[(a, subset)], rows[(b, subset)]
         ratio = [y[1] / x[1] if x[1] else float("nan") for x, y in zip(t, u)]
         cells = [t_interval([r[1] for r in t]), t_interval([r[1] for r in u]), f"{sum(ratio) / len(ratio):.0%} ",
                  t_interval([r[2] for r in t]), t_interval([r[2] for r in u]), t_interval([r[3] - r[1] for r in t]),
                  t_interval([r[3] - r[1] for r in u])]
-        lines.append(f"{subset:<8}{f'{t[0][0]:.0f} / {u[0][0]:.0f}':>14}" + "".join(f"{str(c):>{w}}" for c, w in zip(cells, widths)))
+        table.append((f"{subset:<8}{f'{t[0][0]:.0f} / {u[0][0]:.0f}':>14}", [str(c) for c in cells]))
+    # room for long world names and for one seed's "(n=1: interval unknown)"
+    widths = [max(w, len(h) + 2, *(len(cells[i]) + 2 for _, cells in table))
+              for i, (w, h) in enumerate(zip((20, 20, 13, 20, 20, 22, 18), heads))]
+    lines = [f"3D AP@0.5 moderate, {label}, mean [95 % t-interval] over seeds",
+             f"{'subset':<8}{'moderate cars':>14}" + "".join(f"{h:>{w}}" for h, w in zip(heads, widths))]
+    lines += [first + "".join(f"{c:>{w}}" for c, w in zip(cells, widths)) for first, cells in table]
     return "\n".join(lines) + "\n"
 
 

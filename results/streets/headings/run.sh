@@ -84,7 +84,7 @@ for world in test unseen; do
     --subsets aligned oblique seen near --label "4500 steps: the main job (long_frozen) against per-object rotation (objects_long), seeds 0-2, $world world" \
     > $here/summary_long_$world.txt
 done
-against_v5_main() {  # against_v5_main FAMILY TAG LABEL [BASE]: FAMILY and BASE (default v5_ddp2_vkitti) on the test and
+against_v5_main() {  # against_v5_main FAMILY TAG LABEL [BASE]: FAMILY and BASE (default v5_ddp2_vkitti, the v5 main job) on the test and
   # unseen world at the seeds both have done (0-4), then their aligned / oblique / seen split side by side
   # (summary_v5_TAG_<world>.txt)
   local base=${4:-v5_ddp2_vkitti} seeds=()
@@ -99,7 +99,7 @@ against_v5_main() {  # against_v5_main FAMILY TAG LABEL [BASE]: FAMILY and BASE 
   [ ${#seeds[@]} = 0 ] && return
   for world in test unseen; do
     python benchmarks/subset_summary.py --pattern "$here/{world}_s{seed}_$world.txt" --worlds $base $1 \
-      --seeds ${seeds[@]} --subsets aligned oblique seen --label "$base against $3, seeds ${seeds[*]}, $world world" \
+      --seeds ${seeds[@]} --subsets aligned oblique seen --label "$([ $base = v5_ddp2_vkitti ] && echo v5 main job || echo $base) against $3, seeds ${seeds[*]}, $world world" \
       > $here/summary_v5_$2_$world.txt
   done
 }
