@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- trainer.max_steps=6000
+- trainer=ddp_cpu
+- data.batch_size=1
+- seed=1
+- eval_curtains=3
