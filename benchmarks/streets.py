@@ -470,8 +470,10 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             plans += [("v5_aug_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, "augmentation=second"], (unseen,))
                       for seed in range(5)]
             # issue 21 on v5 (§20): the same two families at twice the steps (6000), two seeds each (all this session's
-            # time holds), a pilot of whether the augmentation's cost on the aligned cars is the budget's
-            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug, "trainer.max_steps=6000"], (unseen,))
+            # time holds), a pilot of whether the augmentation's cost on the aligned cars is the budget's; the error
+            # oracle's curtains on them added after the pilot's tables (evaluation only)
+            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug, "trainer.max_steps=6000"],
+                       (unseen, errors))
                       for family, aug in (("v5_long_ddp2_vkitti", []), ("v5_aug_long_ddp2_vkitti", ["augmentation=second"]))
                       for seed in range(2)]
             for family, seed, trained, tests in plans:
