@@ -434,25 +434,20 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # with DP + memory). Each tested on the unseen world and with the error oracle. Run alone (--jobs 1): each
             # training takes both cores
             two_processes = ["trainer=ddp_cpu", "data.batch_size=1"]
-            twice = "trainer.max_steps=3000"  # twice the one-process main job's 1500
             unseen = ("unseen", "+experiment=synthetic_unseen_world", [])
             memory = ("memory", "+experiment=synthetic_3curtains", ["curtain_memory=true"])
             errors = ("errors", "+experiment=synthetic_3curtains", ["planner=oracle_errors"])
-            for family, trained, tests in (("ddp2_vkitti", ["+experiment=synthetic_3curtains", r], (unseen, errors)),
-                                           ("schedule2_vkitti", schedule, (unseen, memory, errors))):
-                for seed in range(5):
-                    name = family + (f"_s{seed}" if seed else "")
-                    jobs += [(name, "lc_active.train", [*trained, *two_processes, twice, f"seed={seed}", "eval_curtains=3"],
-                              None)]
-                    jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [experiment, r, *_tested(_last(name)), *extra], name)
-                             for prefix, experiment, extra in tests]
+            plans = [(family, seed, trained, tests)
+                     for family, trained, tests in (("ddp2_vkitti", ["+experiment=synthetic_3curtains", r], (unseen, errors)),
+                                                    ("schedule2_vkitti", schedule, (unseen, memory, errors)))
+                     for seed in range(5)]
             # Every run above read the v3 worlds (re-run them at commit 5a33f71). Issue 21, item 3, one change at a time:
             # the v4 worlds (street angle and vehicle headings fit to KITTI's drives, docs/streets.md "Headings"; re-run
             # them at commit 0525a7f), then the v5 worlds (v4 with the vehicles' sizes and class mix from KITTI's labels,
             # "Vehicles"). The two-process main job on each, tested as ddp2_vkitti was
             # Then issue 23 on v5: the schedule from ground-truth to DP training curtains on two processes (schedule2_vkitti
             # on v5; seed 0 first, a pilot)
-            plans = [("v4_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(3)]
+            plans += [("v4_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(3)]
             plans += [("v5_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(5)]
             plans += [("v5_schedule2_vkitti", seed, schedule, (unseen, memory, errors)) for seed in range(5)]
             # issue 21 on v5, one change against v5_ddp2_vkitti (§17): each training world with the oblique-car share
@@ -472,15 +467,15 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # issue 21 on v5 (§20): the same two families at twice the steps (6000), two seeds each (all this session's
             # time holds), a pilot of whether the augmentation's cost on the aligned cars is the budget's; the error
             # oracle's curtains on them added after the pilot's tables (evaluation only)
-            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug, "trainer.max_steps=6000"],
-                       (unseen, errors))
+            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors))
                       for family, aug in (("v5_long_ddp2_vkitti", []), ("v5_aug_long_ddp2_vkitti", ["augmentation=second"]))
                       for seed in range(2)]
+            # training steps: twice the one-process main job's 1500, unless a family names its own
+            steps = {"v5_long_ddp2_vkitti": 6000, "v5_aug_long_ddp2_vkitti": 6000}
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
-                steps = [] if any(o.startswith("trainer.max_steps=") for o in trained) else [twice]
-                jobs += [(name, "lc_active.train", [*trained, *two_processes, *steps, f"seed={seed}", "eval_curtains=3"],
-                          None)]
+                jobs += [(name, "lc_active.train", [*trained, *two_processes, f"trainer.max_steps={steps.get(family, 3000)}",
+                                                    f"seed={seed}", "eval_curtains=3"], None)]
                 jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [experiment, r, *_tested(_last(name)), *extra], name)
                          for prefix, experiment, extra in tests]
             # issue 21 on v5: where the retention drop comes from, the unseen world's statistics one at a time

@@ -107,6 +107,6 @@ against_v5_main() {  # against_v5_main FAMILY TAG LABEL [BASE]: FAMILY and BASE 
 # (v5_drives_ddp2_vkitti, results/streets.md §17), and with SECOND's global augmentation (v5_aug_ddp2_vkitti, §19)
 against_v5_main v5_drives_ddp2_vkitti drives "per-drive parking shares"
 against_v5_main v5_aug_ddp2_vkitti aug "SECOND's global augmentation"
-# at twice the steps (6000, §20): the main job, and the augmentation against it (one seed each, a pilot)
+# at twice the steps (6000, §20): the main job, and the augmentation against it (two seeds each, a pilot)
 against_v5_main v5_long_ddp2_vkitti long6000 "the main job at 6000 steps"
 against_v5_main v5_aug_long_ddp2_vkitti aug_long6000 "SECOND's global augmentation at 6000 steps" v5_long_ddp2_vkitti
