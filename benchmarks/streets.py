@@ -74,6 +74,9 @@ FACTOR_FAMILIES = {
            "the claims study's main models"),
     "v5": (RUNS / "v5_ddp2_vkitti{suffix}", "v5_ddp2_vkitti{suffix}", RUNS / "unseen_v5_ddp2_vkitti{suffix}",
            "the two-process main job's models on the v5 worlds"),
+    "v5_aug_long": (RUNS / "v5_aug_long_ddp2_vkitti{suffix}", "v5_aug_long_ddp2_vkitti{suffix}",
+                    RUNS / "unseen_v5_aug_long_ddp2_vkitti{suffix}",
+                    "the two-process job with SECOND's augmentation at 6000 steps on the v5 worlds"),
 }
 #: the training worlds with their KITTI drives' oblique-car shares (results/streets/kitti_headings/table.md, moderate
 #: car-frames: 0001 30.7 %, 0018 0.0 %, 0006 44.4 %, 0020 0.3 %), through each world's angled-parking probability,
@@ -464,12 +467,16 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # degrees, scaling, mirror), which stalled the one-process job at 1500 steps before BatchNorm was frozen (§6)
             plans += [("v5_aug_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, "augmentation=second"], (unseen,))
                       for seed in range(5)]
-            # issue 21 on v5 (§20): the same two families at twice the steps (6000), two seeds each (all this session's
-            # time holds), a pilot of whether the augmentation's cost on the aligned cars is the budget's; the error
-            # oracle's curtains on them added after the pilot's tables (evaluation only)
-            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors))
-                      for family, aug in (("v5_long_ddp2_vkitti", []), ("v5_aug_long_ddp2_vkitti", ["augmentation=second"]))
-                      for seed in range(2)]
+            # issue 21 on v5 (§20): the same two families at twice the steps (6000), two seeds each (all one session's
+            # time held), a pilot of whether the augmentation's cost on the aligned cars is the budget's; the error
+            # oracle's curtains on them added after the pilot's tables (evaluation only). Then (§21) the augmented
+            # family, the candidate for the shipped model, to five seeds, and the error oracle on the unseen world
+            # too: what curtains could add there
+            unseen_errors = ("unseen_errors", "+experiment=synthetic_unseen_world", ["planner=oracle_errors"])
+            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors, unseen_errors))
+                      for family, aug, seeds in (("v5_long_ddp2_vkitti", [], 2),
+                                                 ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], 5))
+                      for seed in range(seeds)]
             # training steps: twice the one-process main job's 1500, unless a family names its own
             steps = {"v5_long_ddp2_vkitti": 6000, "v5_aug_long_ddp2_vkitti": 6000}
             for family, seed, trained, tests in plans:
@@ -481,6 +488,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # issue 21 on v5: where the retention drop comes from, the unseen world's statistics one at a time
             # (as factor_<factor>_dp3_s<seed> above), on the five v5 main models at 0 curtains
             jobs += _factor_runs("v5", r)
+            # §21: the same on the five augmented 6000-step models
+            jobs += _factor_runs("v5_aug_long", r)
     return jobs
 
 
