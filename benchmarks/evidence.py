@@ -17,7 +17,9 @@ split into those the curtain reached (at least one of its returns inside the box
 missed, and by whether they count at moderate (2D height >= 25 px at native resolution, occlusion <= 1,
 truncation <= 0.3): the share found (a detection at BEV IoU >= 0.5) before and after the curtains, and the mean
 score of the best such detection (0 when none). If curtain returns on a car are evidence of that car, the
-reached cars' share and score rise.
+reached cars' share and score rise. Last, the reached moderate cars split by heading (aligned with the ego's axis
+within 22.5 degrees, or oblique) and by whether the single beam saw them (>= 3 of its points in the box) or missed
+them: which of them a curtain turns into detections.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import compose_config, trained_loop  # noqa: E402
+from common import aligned, compose_config, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
@@ -78,7 +80,10 @@ def main() -> None:
     # found (a detection at BEV IoU >= 0.5) after 0 and after 1 curtain
     lo, hi = detector.voxelizer.point_cloud_range[:3], detector.voxelizer.point_cloud_range[3:]
     reach = {f"{r}, {c}": [0, 0, 0, 0.0, 0.0] for r in ("reached", "missed") for c in ("moderate", "not moderate")}
-    # per group: cars, found before, found after, summed best score before / after (0 when not found)
+    # per group: cars, found before, found after, summed best score before / after (0 when not found); then the
+    # reached moderate cars by heading (aligned / oblique, common.aligned) and by the single beam (>= 3 of its points
+    # in the box: "seen", else "missed")
+    split = {f"{h}, beam {v}": [0, 0, 0, 0.0, 0.0] for h in ("aligned", "oblique") for v in ("seen", "missed")}
     for start in range(0, n, 4):
         scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, n))])
         steps = loop.run(detector, scenes.depth, scenes.camera, K, planner=planner, generator=torch.Generator().manual_seed(0), scenes=scenes)
@@ -104,14 +109,19 @@ def main() -> None:
                 else:
                     found.append(torch.zeros(len(gt), dtype=torch.bool))
                     score.append(torch.zeros(len(gt), dtype=torch.float64))
-            for r, rsel in (("reached", hit), ("missed", ~hit)):
-                for c, csel in (("moderate", moderate), ("not moderate", ~moderate)):
-                    sel, row = rsel & csel, reach[f"{r}, {c}"]
-                    row[0] += int(sel.sum())
-                    row[1] += int((found[0] & sel).sum())
-                    row[2] += int((found[1] & sel).sum())
-                    row[3] += float(score[0][sel].sum())
-                    row[4] += float(score[1][sel].sum())
+            beam = steps[0].points[steps[0].points[:, 0] == b, 1:4]
+            seen = points_in_boxes(beam.double(), gt.double(), 0.0).sum(0) >= 3 if len(gt) else hit
+            along = aligned(gt[:, 6])
+            groups = [(reach[f"{r}, {c}"], rsel & csel) for r, rsel in (("reached", hit), ("missed", ~hit))
+                      for c, csel in (("moderate", moderate), ("not moderate", ~moderate))]
+            groups += [(split[f"{h}, beam {v}"], hit & moderate & hsel & vsel) for h, hsel in (("aligned", along), ("oblique", ~along))
+                       for v, vsel in (("seen", seen), ("missed", ~seen))]
+            for row, sel in groups:
+                row[0] += int(sel.sum())
+                row[1] += int((found[0] & sel).sum())
+                row[2] += int((found[1] & sel).sum())
+                row[3] += float(score[0][sel].sum())
+                row[4] += float(score[1][sel].sum())
         n_lidar = steps[0].points.shape[0]
         for k, step in enumerate(steps):
             for b in range(len(scenes)):
@@ -153,9 +163,11 @@ def main() -> None:
 
     print(f"\n{'cars in range, curtains':<30}{'cars':>6}{'found before':>14}{f'found after {K} curtain(s)':>23}"
           f"{'mean score before':>19}{'after':>7}")
-    for key, (cars, before, after, s0, s1) in reach.items():
-        c = max(cars, 1)
-        print(f"{key:<30}{cars:>6}{before / c:>14.1%}{after / c:>23.1%}{s0 / c:>19.3f}{s1 / c:>7.3f}")
+    for title, table in (("", reach), ("\nreached, moderate, by heading and single beam", split)):
+        print(title)
+        for key, (cars, before, after, s0, s1) in table.items():
+            c = max(cars, 1)
+            print(f"{key:<30}{cars:>6}{before / c:>14.1%}{after / c:>23.1%}{s0 / c:>19.3f}{s1 / c:>7.3f}")
 
 
 if __name__ == "__main__":

@@ -471,14 +471,17 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # time held), a pilot of whether the augmentation's cost on the aligned cars is the budget's; the error
             # oracle's curtains on them added after the pilot's tables (evaluation only). Then (§21) the augmented
             # family, the candidate for the shipped model, to five seeds, and the error oracle on the unseen world
-            # too: what curtains could add there
+            # too: what curtains could add there. And a pilot (one seed) at three times the steps (9000): the augmented
+            # detector turns a third as many of the cars only a curtain reached into detections as the main job, at
+            # 3000 and at 6000 steps alike (results/streets.md §21): is that too the budget's?
             unseen_errors = ("unseen_errors", "+experiment=synthetic_unseen_world", ["planner=oracle_errors"])
             plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors, unseen_errors))
                       for family, aug, seeds in (("v5_long_ddp2_vkitti", [], 2),
-                                                 ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], 5))
+                                                 ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], 5),
+                                                 ("v5_aug_9000_ddp2_vkitti", ["augmentation=second"], 1))
                       for seed in range(seeds)]
             # training steps: twice the one-process main job's 1500, unless a family names its own
-            steps = {"v5_long_ddp2_vkitti": 6000, "v5_aug_long_ddp2_vkitti": 6000}
+            steps = {"v5_long_ddp2_vkitti": 6000, "v5_aug_long_ddp2_vkitti": 6000, "v5_aug_9000_ddp2_vkitti": 9000}
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
                 jobs += [(name, "lc_active.train", [*trained, *two_processes, f"trainer.max_steps={steps.get(family, 3000)}",

@@ -1,0 +1,72 @@
+"""Summarise ``evidence.py`` printouts of model families (one printout per seed and world): which of the cars a
+curtain reached become detections.
+
+    python benchmarks/evidence_summary.py --pattern 'results/streets/evidence/{family}_s{seed}_{world}.txt' \
+        --family v5_ddp2_vkitti:0,1,2,3,4 v5_aug_ddp2_vkitti:0,1,2,3,4 --worlds test unseen
+
+For each family and world whose printouts exist: the reached moderate cars found (a detection at BEV IoU >= 0.5)
+before and after the curtains, and the share found after them of the reached moderate cars the single beam missed
+(< 3 of its points in the box), aligned and oblique, and of those it saw; mean [95 % t-interval] over the seeds, in
+percent, with the cars of each group (summed over the seeds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from claims_stats import t_interval  # noqa: E402
+
+#: the groups of an evidence.py printout this table reads (row label -> its column head here)
+GROUPS = {"reached, moderate": "reached moderate", "aligned, beam missed": "aligned, beam missed",
+          "oblique, beam missed": "oblique, beam missed", "aligned, beam seen": "aligned, beam seen"}
+
+
+def read_groups(text: str) -> dict[str, tuple[int, float, float]]:
+    """``{row label: (cars, found before, found after)}`` (shares in percent) of one evidence.py printout."""
+    rows = {}
+    for line in text.splitlines():
+        for label in GROUPS:
+            if line.startswith(label) and line[len(label):len(label) + 1] == " ":
+                cars, before, after = line[len(label):].split()[:3]
+                rows[label] = (int(cars), float(before.rstrip("%")), float(after.rstrip("%")))
+    if set(rows) != set(GROUPS):
+        raise ValueError(f"not an evidence.py printout with the heading split (lacks {sorted(set(GROUPS) - set(rows))})")
+    return rows
+
+
+def summary(pattern: str, families: dict[str, list[int]], worlds: list[str]) -> str:
+    """The markdown table (see the module docstring) of the printouts ``pattern.format(family=, seed=, world=)``."""
+    heads = ["family (seeds)", "world", "reached moderate: before → after", *(f"{h}: after" for h in list(GROUPS.values())[1:])]
+    lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
+    for family, seeds in families.items():
+        for world in worlds:
+            paths = [Path(pattern.format(family=family, seed=s, world=world)) for s in seeds]
+            found = [s for s, p in zip(seeds, paths) if p.is_file()]
+            if not found:
+                continue
+            runs = [read_groups(p.read_text()) for p in paths if p.is_file()]
+            cells = [f"{family} ({','.join(map(str, found))})", world,
+                     f"{t_interval([r['reached, moderate'][1] for r in runs])} → {t_interval([r['reached, moderate'][2] for r in runs])}"]
+            cells += [f"{t_interval([r[g][2] for r in runs])} ({sum(r[g][0] for r in runs)} cars)" for g in list(GROUPS)[1:]]
+            lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--pattern", required=True, help="printout paths, with {family}, {seed} and {world}")
+    parser.add_argument("--family", nargs="+", required=True, help="FAMILY:SEED,SEED,... (printouts missing are skipped)")
+    parser.add_argument("--worlds", nargs="+", default=["test", "unseen"])
+    args = parser.parse_args()
+    families = {}
+    for spec in args.family:
+        name, _, seeds = spec.partition(":")
+        families[name] = [int(s) for s in seeds.split(",")] if seeds else [0]
+    print(summary(args.pattern, families, args.worlds), end="")
+
+
+if __name__ == "__main__":
+    main()
