@@ -440,6 +440,7 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             unseen = ("unseen", "+experiment=synthetic_unseen_world", [])
             memory = ("memory", "+experiment=synthetic_3curtains", ["curtain_memory=true"])
             errors = ("errors", "+experiment=synthetic_3curtains", ["planner=oracle_errors"])
+            unseen_errors = ("unseen_errors", "+experiment=synthetic_unseen_world", ["planner=oracle_errors"])
             plans = [(family, seed, trained, tests)
                      for family, trained, tests in (("ddp2_vkitti", ["+experiment=synthetic_3curtains", r], (unseen, errors)),
                                                     ("schedule2_vkitti", schedule, (unseen, memory, errors)))
@@ -451,7 +452,9 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # Then issue 23 on v5: the schedule from ground-truth to DP training curtains on two processes (schedule2_vkitti
             # on v5; seed 0 first, a pilot)
             plans += [("v4_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(3)]
-            plans += [("v5_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(5)]
+            # (the error oracle on the unseen world added with §21, evaluation only)
+            plans += [("v5_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors, unseen_errors))
+                      for seed in range(5)]
             plans += [("v5_schedule2_vkitti", seed, schedule, (unseen, memory, errors)) for seed in range(5)]
             # issue 21 on v5, one change against v5_ddp2_vkitti (§17): each training world with the oblique-car share
             # of the KITTI drive it stands for, through its angled-parking probability (DRIVE_PARKING), in its own
@@ -474,7 +477,6 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # too: what curtains could add there. And a pilot (one seed) at three times the steps (9000): the augmented
             # detector turns a third as many of the cars only a curtain reached into detections as the main job, at
             # 3000 and at 6000 steps alike (results/streets.md §21): is that too the budget's?
-            unseen_errors = ("unseen_errors", "+experiment=synthetic_unseen_world", ["planner=oracle_errors"])
             plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors, unseen_errors))
                       for family, aug, seeds in (("v5_long_ddp2_vkitti", [], 2),
                                                  ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], 5),
@@ -585,17 +587,24 @@ def factors_report(family: str = "v3", seeds: tuple[int, ...] = tuple(range(5)))
 def compare_families(base: str, new: str, seeds: list[int], runs: Path = RUNS) -> str:
     """Two model families of ``runs`` (training run ``<family>[_s<seed>]``, its unseen-world run ``unseen_<...>``)
     over the seeds both have done: 3D AP@0.5 moderate after 0 / 1 / 3 DP curtains on the held-out test and the unseen
-    world, the retention (unseen / test at 0 curtains) and one curtain's gain on each; mean [95 % t-interval] over
-    seeds, the difference ``new - base`` by Welch (different models)."""
+    world, the retention (unseen / test at 0 curtains) and one curtain's gain on each, and the gain of the error
+    oracle's curtain on each where every seed compared has its ``errors_`` and ``unseen_errors_`` runs; mean [95 %
+    t-interval] over seeds, the difference ``new - base`` by Welch (different models)."""
     families = {f: {s: sweeps for s, *sweeps in seed_family(runs, f, ("unseen",), seeds)} for f in (base, new)}
     done = sorted(set(families[base]) & set(families[new]))
     if not done:
         raise SystemExit(f"no seed of {seeds} has both {base} and {new} with their unseen runs done (under {runs})")
+    oracle = {f: {s: sweeps for s, _, *sweeps in seed_family(runs, f, ("errors", "unseen_errors"), done)} for f in (base, new)}
+    with_oracle = all(sorted(oracle[f]) == done for f in (base, new))
     lines = [f"`{new}` against `{base}`, seeds {done}: 3D AP@0.5 moderate, mean [95 % t-interval] over seeds "
              "(one seed: its value); difference: Welch"]
     for metric in ("R11", "R40"):
         key = f"3d/moderate/iou0.5/{metric}"
         rows = [world_rows([families[f][s][0] for s in done], [families[f][s][1] for s in done], key) for f in (base, new)]
+        if with_oracle:
+            for r, f in zip(rows, (base, new)):
+                for i, world in enumerate(("test", "unseen")):
+                    r[f"{world}: the error oracle's curtain adds"] = [oracle[f][s][i][1][key] - oracle[f][s][i][0][key] for s in done]
         lines += ["", f"| {metric} | `{base}` | `{new}` | difference | per seed (`{new}`) |", "|---|---|---|---|---|"]
         for row in rows[0]:
             a, b = rows[0][row], rows[1][row]
