@@ -4,10 +4,10 @@ curtain reached become detections.
     python benchmarks/evidence_summary.py --pattern 'results/streets/evidence/{family}_s{seed}_{world}.txt' \
         --family v5_ddp2_vkitti:0,1,2,3,4 v5_aug_ddp2_vkitti:0,1,2,3,4 --worlds test unseen
 
-For each family and world whose printouts exist: the reached moderate cars found (a detection at BEV IoU >= 0.5)
-before and after the curtains, and the share found after them of the reached moderate cars the single beam missed
-(< 3 of its points in the box), aligned and oblique, and of those it saw; mean [95 % t-interval] over the seeds, in
-percent, with the cars of each group (summed over the seeds).
+For each family and world whose printouts exist, the share of the reached moderate cars found (a detection at BEV
+IoU >= 0.5) before and after the curtains: all of them, then by heading (aligned / oblique) and by whether the single
+beam saw them (>= 3 of its points in the box; of those it missed only the share after is shown, almost none is found
+before); mean [95 % t-interval] over the seeds, in percent, with the cars of each group (summed over the seeds).
 """
 
 from __future__ import annotations
@@ -19,9 +19,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from claims_stats import t_interval  # noqa: E402
 
-#: the groups of an evidence.py printout this table reads (row label -> its column head here)
-GROUPS = {"reached, moderate": "reached moderate", "aligned, beam missed": "aligned, beam missed",
-          "oblique, beam missed": "oblique, beam missed", "aligned, beam seen": "aligned, beam seen"}
+#: the groups of an evidence.py printout this table reads: the reached moderate cars, then the four heading and
+#: single-beam groups among them (of the cars the beam missed almost none is found before a curtain)
+GROUPS = ("reached, moderate", "aligned, beam missed", "oblique, beam missed", "aligned, beam seen", "oblique, beam seen")
 
 
 def read_groups(text: str) -> dict[str, tuple[int, float, float]]:
@@ -39,7 +39,7 @@ def read_groups(text: str) -> dict[str, tuple[int, float, float]]:
 
 def summary(pattern: str, families: dict[str, list[int]], worlds: list[str]) -> str:
     """The markdown table (see the module docstring) of the printouts ``pattern.format(family=, seed=, world=)``."""
-    heads = ["family (seeds)", "world", "reached moderate: before → after", *(f"{h}: after" for h in list(GROUPS.values())[1:])]
+    heads = ["family (seeds)", "world", *(f"{g}: {'after' if 'missed' in g else 'before → after'}" for g in GROUPS)]
     lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
     for family, seeds in families.items():
         for world in worlds:
@@ -48,9 +48,10 @@ def summary(pattern: str, families: dict[str, list[int]], worlds: list[str]) -> 
             if not found:
                 continue
             runs = [read_groups(p.read_text()) for p in paths if p.is_file()]
-            cells = [f"{family} ({','.join(map(str, found))})", world,
-                     f"{t_interval([r['reached, moderate'][1] for r in runs])} → {t_interval([r['reached, moderate'][2] for r in runs])}"]
-            cells += [f"{t_interval([r[g][2] for r in runs])} ({sum(r[g][0] for r in runs)} cars)" for g in list(GROUPS)[1:]]
+            cells = [f"{family} ({','.join(map(str, found))})", world]
+            for g in GROUPS:
+                after = f"{t_interval([r[g][2] for r in runs])} ({sum(r[g][0] for r in runs)} cars)"
+                cells.append(after if "missed" in g else f"{t_interval([r[g][1] for r in runs])} → {after}")
             lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

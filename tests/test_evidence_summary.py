@@ -45,4 +45,5 @@ def test_summary_means_over_seeds_and_sums_cars(tmp_path):
     assert len(rows) == 1  # seed 2, the unseen world and the other family have no printout: skipped
     assert "fam (0,1)" in rows[0] and "| test |" in rows[0]
     # aligned, beam missed: mean 40.0, t(0.975, 1) = 12.706, s = 14.142, half = 12.706 * 14.142 / sqrt(2) = 127.06
-    assert "40.0 [-87.1, 167.1] (300 cars)" in rows[0]
+    assert "| 40.0 [-87.1, 167.1] (300 cars) |" in rows[0]
+    assert "| 10.0 [10.0, 10.0] → 20.0 [20.0, 20.0] (600 cars) |" in rows[0]  # reached, moderate: before → after

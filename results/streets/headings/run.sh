@@ -110,3 +110,5 @@ against_v5_main v5_aug_ddp2_vkitti aug "SECOND's global augmentation"
 # at twice the steps (6000, §20): the main job, and the augmentation against it (two seeds each, a pilot)
 against_v5_main v5_long_ddp2_vkitti long6000 "the main job at 6000 steps"
 against_v5_main v5_aug_long_ddp2_vkitti aug_long6000 "SECOND's global augmentation at 6000 steps" v5_long_ddp2_vkitti
+# §21: the augmentation at 6000 steps against the v5 main job as it ships (3000 steps), five seeds
+against_v5_main v5_aug_long_ddp2_vkitti aug_long6000_vs_main "SECOND's global augmentation at 6000 steps"
