@@ -114,8 +114,8 @@ def main() -> None:
             along = aligned(gt[:, 6])
             groups = [(reach[f"{r}, {c}"], rsel & csel) for r, rsel in (("reached", hit), ("missed", ~hit))
                       for c, csel in (("moderate", moderate), ("not moderate", ~moderate))]
-            groups += [(split[f"{h}, beam {v}"], hit & moderate & hsel & vsel) for h, hsel in (("aligned", along), ("oblique", ~along))
-                       for v, vsel in (("seen", seen), ("missed", ~seen))]
+            groups += [(split[f"{h}, beam {v}"], hit & moderate & hsel & vsel)
+                       for h, hsel in (("aligned", along), ("oblique", ~along)) for v, vsel in (("seen", seen), ("missed", ~seen))]
             for row, sel in groups:
                 row[0] += int(sel.sum())
                 row[1] += int((found[0] & sel).sum())

@@ -604,7 +604,8 @@ def compare_families(base: str, new: str, seeds: list[int], runs: Path = RUNS) -
         if with_oracle:
             for r, f in zip(rows, (base, new)):
                 for i, world in enumerate(("test", "unseen")):
-                    r[f"{world}: the error oracle's curtain adds"] = [oracle[f][s][i][1][key] - oracle[f][s][i][0][key] for s in done]
+                    gains = [oracle[f][s][i][1][key] - oracle[f][s][i][0][key] for s in done]
+                    r[f"{world}: the error oracle's curtain adds"] = gains
         lines += ["", f"| {metric} | `{base}` | `{new}` | difference | per seed (`{new}`) |", "|---|---|---|---|---|"]
         for row in rows[0]:
             a, b = rows[0][row], rows[1][row]
