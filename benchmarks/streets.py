@@ -40,6 +40,7 @@ import os
 import subprocess
 import sys
 import time
+from itertools import product
 from pathlib import Path
 
 import numpy as np
@@ -493,8 +494,15 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # issue 21 on v5: where the retention drop comes from, the unseen world's statistics one at a time
             # (as factor_<factor>_dp3_s<seed> above), on the five v5 main models at 0 curtains
             jobs += _factor_runs("v5", r)
-            # §21: the same on the five augmented 6000-step models
+            # §21: the same on the five augmented 6000-step models; then, on the angled-parking world alone (where their
+            # retention is lost), one DP and one error-oracle curtain on those and on the five v5 main models
             jobs += _factor_runs("v5_aug_long", r)
+            for family, seed in product(("v5_ddp2_vkitti", "v5_aug_long_ddp2_vkitti"), range(5)):
+                name = family + (f"_s{seed}" if seed else "")
+                jobs += [(f"{prefix}_{name}", "lc_active.evaluate",
+                          ["+experiment=synthetic_unseen_factors", r, "data.test_dataset.worlds=[factor_parking]",
+                           *_tested(_last(name)), "eval_curtains=1", *planner], name)
+                         for prefix, planner in (("parking_dp", []), ("parking_errors", ["planner=oracle_errors"]))]
     return jobs
 
 
