@@ -110,7 +110,7 @@ def main() -> None:
                     found.append(torch.zeros(len(gt), dtype=torch.bool))
                     score.append(torch.zeros(len(gt), dtype=torch.float64))
             beam = steps[0].points[steps[0].points[:, 0] == b, 1:4]
-            seen = points_in_boxes(beam.double(), gt.double(), 0.0).sum(0) >= 3 if len(gt) else hit
+            seen = points_in_boxes(beam.double(), gt.double(), 0.0).sum(0) >= 3 if len(gt) else torch.zeros(0, dtype=torch.bool)
             along = aligned(gt[:, 6])
             groups = [(reach[f"{r}, {c}"], rsel & csel) for r, rsel in (("reached", hit), ("missed", ~hit))
                       for c, csel in (("moderate", moderate), ("not moderate", ~moderate))]

@@ -43,11 +43,10 @@ def summary(pattern: str, families: dict[str, list[int]], worlds: list[str]) -> 
     lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
     for family, seeds in families.items():
         for world in worlds:
-            paths = [Path(pattern.format(family=family, seed=s, world=world)) for s in seeds]
-            found = [s for s, p in zip(seeds, paths) if p.is_file()]
-            if not found:
+            present = {s: p for s in seeds if (p := Path(pattern.format(family=family, seed=s, world=world))).is_file()}
+            if not present:
                 continue
-            runs = [read_groups(p.read_text()) for p in paths if p.is_file()]
+            found, runs = list(present), [read_groups(p.read_text()) for p in present.values()]
             cells = [f"{family} ({','.join(map(str, found))})", world]
             for g in GROUPS:
                 after = f"{t_interval([r[g][2] for r in runs])} ({sum(r[g][0] for r in runs)} cars)"

@@ -40,7 +40,6 @@ import os
 import subprocess
 import sys
 import time
-from itertools import product
 from pathlib import Path
 
 import numpy as np
@@ -442,6 +441,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             memory = ("memory", "+experiment=synthetic_3curtains", ["curtain_memory=true"])
             errors = ("errors", "+experiment=synthetic_3curtains", ["planner=oracle_errors"])
             unseen_errors = ("unseen_errors", "+experiment=synthetic_unseen_world", ["planner=oracle_errors"])
+            # one DP and one error-oracle curtain on the angled-parking world alone (factor_parking), where the §21
+            # models lose their retention
+            parking = tuple((prefix, "+experiment=synthetic_unseen_factors",
+                             ["data.test_dataset.worlds=[factor_parking]", "eval_curtains=1", *planner])
+                            for prefix, planner in (("parking_dp", []), ("parking_errors", ["planner=oracle_errors"])))
             plans = [(family, seed, trained, tests)
                      for family, trained, tests in (("ddp2_vkitti", ["+experiment=synthetic_3curtains", r], (unseen, errors)),
                                                     ("schedule2_vkitti", schedule, (unseen, memory, errors)))
@@ -453,8 +457,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # Then issue 23 on v5: the schedule from ground-truth to DP training curtains on two processes (schedule2_vkitti
             # on v5; seed 0 first, a pilot)
             plans += [("v4_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors)) for seed in range(3)]
-            # (the error oracle on the unseen world added with §21, evaluation only)
-            plans += [("v5_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors, unseen_errors))
+            # (the error oracle on the unseen world and the angled-parking world's curtains added with §21, evaluation only)
+            plans += [("v5_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r], (unseen, errors, unseen_errors, *parking))
                       for seed in range(5)]
             plans += [("v5_schedule2_vkitti", seed, schedule, (unseen, memory, errors)) for seed in range(5)]
             # issue 21 on v5, one change against v5_ddp2_vkitti (§17): each training world with the oblique-car share
@@ -478,10 +482,10 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # too: what curtains could add there. And a pilot (one seed) at three times the steps (9000): the augmented
             # detector turns a third as many of the cars only a curtain reached into detections as the main job, at
             # 3000 and at 6000 steps alike (results/streets.md §21): is that too the budget's?
-            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors, unseen_errors))
-                      for family, aug, seeds in (("v5_long_ddp2_vkitti", [], 2),
-                                                 ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], 5),
-                                                 ("v5_aug_9000_ddp2_vkitti", ["augmentation=second"], 1))
+            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors, unseen_errors, *more))
+                      for family, aug, seeds, more in (("v5_long_ddp2_vkitti", [], 2, ()),
+                                                       ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], 5, parking),
+                                                       ("v5_aug_9000_ddp2_vkitti", ["augmentation=second"], 1, ()))
                       for seed in range(seeds)]
             # training steps: twice the one-process main job's 1500, unless a family names its own
             steps = {"v5_long_ddp2_vkitti": 6000, "v5_aug_long_ddp2_vkitti": 6000, "v5_aug_9000_ddp2_vkitti": 9000}
@@ -494,15 +498,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # issue 21 on v5: where the retention drop comes from, the unseen world's statistics one at a time
             # (as factor_<factor>_dp3_s<seed> above), on the five v5 main models at 0 curtains
             jobs += _factor_runs("v5", r)
-            # §21: the same on the five augmented 6000-step models; then, on the angled-parking world alone (where their
-            # retention is lost), one DP and one error-oracle curtain on those and on the five v5 main models
+            # §21: the same on the five augmented 6000-step models
             jobs += _factor_runs("v5_aug_long", r)
-            for family, seed in product(("v5_ddp2_vkitti", "v5_aug_long_ddp2_vkitti"), range(5)):
-                name = family + (f"_s{seed}" if seed else "")
-                jobs += [(f"{prefix}_{name}", "lc_active.evaluate",
-                          ["+experiment=synthetic_unseen_factors", r, "data.test_dataset.worlds=[factor_parking]",
-                           *_tested(_last(name)), "eval_curtains=1", *planner], name)
-                         for prefix, planner in (("parking_dp", []), ("parking_errors", ["planner=oracle_errors"]))]
     return jobs
 
 
