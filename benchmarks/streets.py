@@ -496,9 +496,20 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                                                        ("v5_augfull_long_ddp2_vkitti", ["augmentation=second_full"], 5, parking),
                                                        ("v5_augany_long_ddp2_vkitti", anyturn, 5, parking))
                       for seed in range(seeds)]
+            # Then (§23) one change against the augmented 6000-step family: anchors at four headings (0, 45, 90, 135
+            # degrees, matched by rotated IoU; §9 tried them without augmentation at 1500 steps). With two headings a
+            # car nearest 90 degrees is boxed on the 0-degree anchors (§22); the global turn puts 46 % of the training
+            # positives on the 45- and 135-degree anchors (results/streets/anchor_positives.md), so each oblique car
+            # has an anchor within 22.5 degrees that its training taught. The tests name the model too
+            four = ["model=second_cpu_headings"]
+            plans += [("v5_aug4h_long_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, "augmentation=second", *four],
+                       tuple((prefix, experiment, [*extra, *four])
+                             for prefix, experiment, extra in (unseen, errors, unseen_errors, *parking)))
+                      for seed in range(5)]
             # training steps: twice the one-process main job's 1500, unless a family names its own
             steps = {"v5_long_ddp2_vkitti": 6000, "v5_aug_long_ddp2_vkitti": 6000, "v5_aug_9000_ddp2_vkitti": 9000,
-                     "v5_augfull_long_ddp2_vkitti": 6000, "v5_augany_long_ddp2_vkitti": 6000}
+                     "v5_augfull_long_ddp2_vkitti": 6000, "v5_augany_long_ddp2_vkitti": 6000,
+                     "v5_aug4h_long_ddp2_vkitti": 6000}
             for family, seed, trained, tests in plans:
                 name = family + (f"_s{seed}" if seed else "")
                 jobs += [(name, "lc_active.train", [*trained, *two_processes, f"trainer.max_steps={steps.get(family, 3000)}",

@@ -52,3 +52,10 @@ for family in v5_ddp2_vkitti v5_aug_long_ddp2_vkitti v5_augfull_long_ddp2_vkitti
     WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/${family}_s${s}_factor_parking.txt
   done
 done
+# §23: anchors at four headings with the global augmentation (v5_aug4h_long_ddp2_vkitti), the same two worlds
+for s in 0 1 2 3 4; do
+  run=results/streets/runs/v5_aug4h_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
+  probe $run/checkpoints/last.ckpt $here/v5_aug4h_long_ddp2_vkitti_s$s.txt model=second_cpu_headings
+  WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aug4h_long_ddp2_vkitti_s${s}_factor_parking.txt \
+    model=second_cpu_headings
+done
