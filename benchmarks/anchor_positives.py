@@ -1,7 +1,9 @@
 """Which anchor headings does a training set teach? Positive anchors per anchor heading, model-free.
 
-    python benchmarks/anchor_positives.py [--frames 400] [--draws 3] [--augmentations none second second_full ...] \\
-        [OVERRIDE ...]
+    python benchmarks/anchor_positives.py [OVERRIDE ...] [--frames 400] [--draws 3] \\
+        [--augmentations none second second_full ...]
+
+(the Hydra overrides first: ``--augmentations`` takes every word after it)
 
 For the first ``--frames`` frames of the training split (spread over its worlds), assigns the detector's anchors to
 the frame's cars exactly as the training loss does (``model.assign_cfg``: SECOND's matching and thresholds), after each

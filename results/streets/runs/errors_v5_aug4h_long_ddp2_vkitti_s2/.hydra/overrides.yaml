@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=/work/main/results/streets/runs/v5_aug4h_long_ddp2_vkitti_s2/checkpoints/last.ckpt
+- planner=oracle_errors
+- model=second_cpu_headings
