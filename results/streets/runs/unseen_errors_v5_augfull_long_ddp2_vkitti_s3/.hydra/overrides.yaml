@@ -1,0 +1,6 @@
+- +experiment=synthetic_unseen_world
+- relief=vkitti
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=/work/main/results/streets/runs/v5_augfull_long_ddp2_vkitti_s3/checkpoints/last.ckpt
+- planner=oracle_errors

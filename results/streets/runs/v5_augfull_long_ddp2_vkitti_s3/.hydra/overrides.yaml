@@ -1,0 +1,8 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- augmentation=second_full
+- trainer=ddp_cpu
+- data.batch_size=1
+- trainer.max_steps=6000
+- seed=3
+- eval_curtains=3
