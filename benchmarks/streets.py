@@ -489,30 +489,27 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # the ego's axis) higher on the anchors across it than along it, and no turn of at most 45 degrees makes a
             # crossing car out of the many aligned ones (§22)
             anyturn = ["augmentation=second_full", "augmentation.steps.0.rotation_deg=90.0"]
-            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug], (unseen, errors, unseen_errors, *more))
-                      for family, aug, seeds, more in (("v5_long_ddp2_vkitti", [], 2, ()),
-                                                       ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], 5, parking),
-                                                       ("v5_aug_9000_ddp2_vkitti", ["augmentation=second"], 1, ()),
-                                                       ("v5_augfull_long_ddp2_vkitti", ["augmentation=second_full"], 5, parking),
-                                                       ("v5_augany_long_ddp2_vkitti", anyturn, 5, parking))
-                      for seed in range(seeds)]
             # Then (§23) one change against the augmented 6000-step family: anchors at four headings (0, 45, 90, 135
             # degrees, matched by rotated IoU; §9 tried them without augmentation at 1500 steps). With two headings a
             # car nearest 90 degrees is boxed on the 0-degree anchors (§22); the global turn puts 46 % of the training
             # positives on the 45- and 135-degree anchors (results/streets/anchor_positives.md), so each oblique car
-            # has an anchor within 22.5 degrees that its training taught. The tests name the model too
+            # has an anchor within 22.5 degrees that its training taught. Its tests name the model too
             four = ["model=second_cpu_headings"]
-            plans += [("v5_aug4h_long_ddp2_vkitti", seed, ["+experiment=synthetic_3curtains", r, "augmentation=second", *four],
-                       tuple((prefix, experiment, [*extra, *four])
-                             for prefix, experiment, extra in (unseen, errors, unseen_errors, *parking)))
-                      for seed in range(5)]
-            # training steps: twice the one-process main job's 1500, unless a family names its own
-            steps = {"v5_long_ddp2_vkitti": 6000, "v5_aug_long_ddp2_vkitti": 6000, "v5_aug_9000_ddp2_vkitti": 9000,
-                     "v5_augfull_long_ddp2_vkitti": 6000, "v5_augany_long_ddp2_vkitti": 6000,
-                     "v5_aug4h_long_ddp2_vkitti": 6000}
-            for family, seed, trained, tests in plans:
-                name = family + (f"_s{seed}" if seed else "")
-                jobs += [(name, "lc_active.train", [*trained, *two_processes, f"trainer.max_steps={steps.get(family, 3000)}",
+            # (family, augmentation, model (training and tests), seeds, extra tests, training steps)
+            plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug, *model],
+                       tuple((prefix, experiment, [*extra, *model])
+                             for prefix, experiment, extra in (unseen, errors, unseen_errors, *more)), steps)
+                      for family, aug, model, seeds, more, steps in (
+                          ("v5_long_ddp2_vkitti", [], [], 2, (), 6000),
+                          ("v5_aug_long_ddp2_vkitti", ["augmentation=second"], [], 5, parking, 6000),
+                          ("v5_aug_9000_ddp2_vkitti", ["augmentation=second"], [], 1, (), 9000),
+                          ("v5_augfull_long_ddp2_vkitti", ["augmentation=second_full"], [], 5, parking, 6000),
+                          ("v5_augany_long_ddp2_vkitti", anyturn, [], 5, parking, 6000),
+                          ("v5_aug4h_long_ddp2_vkitti", ["augmentation=second"], four, 5, parking, 6000))
+                      for seed in range(seeds)]
+            for family, seed, trained, tests, *steps in plans:  # training steps: the one-process main job's twice
+                name = family + (f"_s{seed}" if seed else "")  # (3000) unless a plan names its own
+                jobs += [(name, "lc_active.train", [*trained, *two_processes, f"trainer.max_steps={steps[0] if steps else 3000}",
                                                     f"seed={seed}", "eval_curtains=3"], None)]
                 jobs += [(f"{prefix}_{name}", "lc_active.evaluate", [experiment, r, *_tested(_last(name)), *extra], name)
                          for prefix, experiment, extra in tests]
