@@ -495,6 +495,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # positives on the 45- and 135-degree anchors (results/streets/anchor_positives.md), so each oblique car
             # has an anchor within 22.5 degrees that its training taught. Its tests name the model too
             four = ["model=second_cpu_headings"]
+            # Then (§24) one change against the augmented 6000-step family: the RPN twice as wide (64 filters instead of
+            # the CPU preset's 32; the paper's has 128). A linear probe on the 32 channels the class head reads tells a
+            # crossing car's heading no better than the head does in total: it trades aligned cars for crossing ones
+            # (results/streets/heading_probe). Does a wider RPN hold more of the heading? Its tests name the width too
+            wide = ["model.rpn_filters=64", "model.rpn_upsample_filters=64"]
             # (family, augmentation, model (training and tests), seeds, extra tests, training steps)
             plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug, *model],
                        tuple((prefix, experiment, [*extra, *model])
@@ -505,7 +510,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                           ("v5_aug_9000_ddp2_vkitti", ["augmentation=second"], [], 1, (), 9000),
                           ("v5_augfull_long_ddp2_vkitti", ["augmentation=second_full"], [], 5, parking, 6000),
                           ("v5_augany_long_ddp2_vkitti", anyturn, [], 5, parking, 6000),
-                          ("v5_aug4h_long_ddp2_vkitti", ["augmentation=second"], four, 5, parking, 6000))
+                          ("v5_aug4h_long_ddp2_vkitti", ["augmentation=second"], four, 5, parking, 6000),
+                          ("v5_aug64_long_ddp2_vkitti", ["augmentation=second"], wide, 5, parking, 6000))
                       for seed in range(seeds)]
             for family, seed, trained, tests, *steps in plans:  # training steps: the one-process main job's twice
                 name = family + (f"_s{seed}" if seed else "")  # (3000) unless a plan names its own
