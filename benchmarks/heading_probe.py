@@ -2,20 +2,23 @@
 
     python benchmarks/heading_probe.py --ckpt results/streets/runs/v5_aug_long_ddp2_vkitti/checkpoints/last.ckpt \\
         [OVERRIDE ...] [--fit-worlds avenue oldtown suburb arterial] [--fit-frames 60] [--worlds test factor_parking] \\
-        [--frames 100]
+        [--frames 100] [--curtains 1 --planner oracle]
 
 (the overrides before the list options, which would take them as worlds).
 
 The class head is a 1x1 convolution: at each BEV cell it reads the RPN's feature vector there (C channels) and gives
 one logit per anchor heading. For every car in range with at least 3 points of the 0-curtain cloud (the single beam),
-this takes the feature vector of the cell holding the car's centre and the car's nearest anchor heading (modulo 180
-degrees: its class). Two readers of the same vectors then pick a heading per car:
+this takes the feature vector of the cell holding the car's centre, on the cloud after ``--curtains`` curtains (0: the
+first look itself; with ``--planner oracle`` ground-truth curtains put more points on the same cars), and the car's
+nearest anchor heading (modulo 180 degrees: its class). Two readers of the same vectors then pick a heading per car:
 
 * **the head**: the anchor heading whose logit at that cell is highest (what decides which box the detector keeps);
 * **a probe**: a multinomial logistic regression fitted (class-balanced, L2) on the cars of the training worlds
-  (``--fit-worlds``, the first ``--fit-frames`` frames of each), then read on the cars of ``--worlds``; and a second
-  probe fitted on one half of each evaluated world's cars and read on the other half (two-fold), which says whether the
-  information is in the features at all when the probe does not have to carry over from the training worlds.
+  (``--fit-worlds``, the first ``--fit-frames`` frames of each), then read on the cars of ``--worlds``; the same fit
+  without the class weights (**plain**: it maximises the accuracy, as the head's training does, so its accuracy against
+  the head's says whether the head reads all a linear reader can); and a balanced probe fitted on one half of each
+  evaluated world's cars and read on the other half (**2-fold**), which says whether the information is in the
+  features at all when the probe does not have to carry over from the training worlds.
 
 Printed per world and class: cars, and the share whose heading each reader picks right (recall), and over all cars
 (accuracy). A probe that picks the crossing cars' heading where the head does not, at no cost to the aligned cars, says
@@ -34,11 +37,12 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import trained_loop  # noqa: E402
+from common import compose_config, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.models.second.targets import limit_period  # noqa: E402
+from lc_active.planning.factory import make_planner  # noqa: E402
 
 
 def nearest_heading(yaw: torch.Tensor, rotations: torch.Tensor) -> torch.Tensor:
@@ -46,10 +50,12 @@ def nearest_heading(yaw: torch.Tensor, rotations: torch.Tensor) -> torch.Tensor:
     return limit_period(yaw[:, None] - rotations[None, :], 0.5, math.pi).abs().argmin(1)
 
 
-def car_cells(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
-    """For every car in the detector's range with >= 3 points of the 0-curtain cloud in the first ``frames`` frames:
-    ``features`` (N, C) the RPN output at the BEV cell holding its centre, ``logits`` (N, R) the class head's there,
-    ``label`` (N,) its nearest anchor heading's index, ``yaw`` (N,) ego radians."""
+def car_cells(detector, loop, dataset, frames: int, curtains: int = 0, planner=None) -> dict[str, torch.Tensor]:
+    """For every car in the detector's range with >= 3 points of the 0-curtain cloud (the first look) in the first
+    ``frames`` frames: ``features`` (N, C) the RPN output at the BEV cell holding its centre, ``logits`` (N, R) the class
+    head's there, on the cloud after ``curtains`` curtains (``planner``'s; None: the loop's own), ``label`` (N,) its
+    nearest anchor heading's index, ``yaw`` (N,) ego radians. The cars are the first look's at any curtain count, so
+    counts compare on the same cars."""
     captured = {}
     hook = detector.rpn.register_forward_hook(lambda module, inputs, output: captured.__setitem__("rpn", output))
     x0, y0, _, x1, y1, _ = detector.point_cloud_range
@@ -57,16 +63,18 @@ def car_cells(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
     ny, nx = detector.anchors.shape[1:3]
     lo, hi = torch.tensor(detector.point_cloud_range[:3]), torch.tensor(detector.point_cloud_range[3:])
     out = {k: [] for k in ("features", "logits", "label", "yaw")}
+    gen = torch.Generator().manual_seed(0)
     try:
         with torch.no_grad():
             for start in range(0, frames, 4):
                 scenes = collate_scenes([dataset[i] for i in range(start, min(start + 4, frames))])
-                cloud = loop.run(detector, scenes.depth, scenes.camera, 0, scenes=scenes)[-1].points
+                steps = loop.run(detector, scenes.depth, scenes.camera, curtains, planner=planner, generator=gen, scenes=scenes)
+                first, cloud = steps[0].points, steps[-1].points
                 logits = detector(cloud, len(scenes))["cls_logits"]  # (B, R, NY, NX)
                 for b in range(len(scenes)):
                     cars = scenes.boxes[b][torch.tensor([n == "Car" for n in scenes.names[b]], dtype=torch.bool)]
                     cars = cars[((cars[:, :3] >= lo) & (cars[:, :3] <= hi)).all(1)]
-                    cars = cars[points_in_boxes(cloud[cloud[:, 0] == b, 1:4], cars, 0.1).sum(0) >= 3]
+                    cars = cars[points_in_boxes(first[first[:, 0] == b, 1:4], cars, 0.1).sum(0) >= 3]
                     i = ((cars[:, 0] - x0) / (x1 - x0) * nx).long().clamp(0, nx - 1)
                     j = ((cars[:, 1] - y0) / (y1 - y0) * ny).long().clamp(0, ny - 1)
                     out["features"].append(captured["rpn"][b, :, j, i].T)
@@ -78,12 +86,15 @@ def car_cells(detector, loop, dataset, frames: int) -> dict[str, torch.Tensor]:
     return {k: torch.cat(v) for k, v in out.items()}
 
 
-def fit_probe(features: torch.Tensor, label: torch.Tensor, classes: int, l2: float = 1e-3, steps: int = 200):
-    """A class-balanced multinomial logistic regression on standardised features (LBFGS); returns ``predict(x) -> (N,)``."""
+def fit_probe(features: torch.Tensor, label: torch.Tensor, classes: int, balanced: bool = True, l2: float = 1e-3,
+              steps: int = 200):
+    """A multinomial logistic regression on standardised features (LBFGS), each class weighted by the inverse of its
+    count (``balanced``: it then maximises the mean recall) or not (it then maximises the accuracy, as the head's
+    training does); returns ``predict(x) -> (N,)``."""
     mean, std = features.mean(0), features.std(0).clamp_min(1e-6)
     x = (features - mean) / std
     counts = torch.bincount(label, minlength=classes).clamp_min(1).to(x.dtype)
-    weight = counts.sum() / (classes * counts)
+    weight = counts.sum() / (classes * counts) if balanced else torch.ones_like(counts)
     w = torch.zeros((x.shape[1], classes), dtype=x.dtype, requires_grad=True)
     b = torch.zeros(classes, dtype=x.dtype, requires_grad=True)
     opt = torch.optim.LBFGS([w, b], max_iter=steps, line_search_fn="strong_wolfe")
@@ -129,17 +140,21 @@ def main() -> None:
     parser.add_argument("--fit-frames", type=int, default=60, help="frames of each fit world")
     parser.add_argument("--worlds", nargs="+", default=["test", "factor_parking"], help="worlds the probe is read on")
     parser.add_argument("--frames", type=int, default=100, help="frames of each evaluated world")
+    parser.add_argument("--curtains", type=int, default=0, help="curtains before the features are read (all worlds)")
+    parser.add_argument("--planner", default=None, help="the curtains' planner config (default: the experiment's, DP)")
     parser.add_argument("overrides", nargs="*", help="Hydra overrides of the experiment's configuration")
     args = parser.parse_args()
-    if args.fit_frames < 1 or args.frames < 1:
-        parser.error("--fit-frames and --frames must be >= 1")
+    if args.fit_frames < 1 or args.frames < 1 or args.curtains < 0:
+        parser.error("--fit-frames and --frames must be >= 1, --curtains >= 0")
     torch.set_num_threads(1)
 
     def cells(world: str, frames: int) -> dict[str, torch.Tensor]:
         _, datamodule, detector = trained_loop([f"+experiment={args.experiment}", f"data.test_dataset.worlds=[{world}]",
                                                 *args.overrides], args.ckpt, "/tmp/heading_probe")
         dataset = datamodule.scenes.dataset("test")
-        rec = car_cells(detector, datamodule.loop, dataset, min(frames, len(dataset)))
+        planner = None if args.planner is None else make_planner(
+            compose_config([f"planner={args.planner}"], Path("/tmp/heading_probe")).planner, datamodule.loop.device_model)
+        rec = car_cells(detector, datamodule.loop, dataset, min(frames, len(dataset)), args.curtains, planner)
         rec["rotations"] = detector.anchors[:, 0, 0, 6]
         return rec
 
@@ -148,18 +163,20 @@ def main() -> None:
     classes = len(rotations)
     degrees = [round(math.degrees(r)) for r in rotations.tolist()]
     features, label = torch.cat([r["features"] for r in fit]), torch.cat([r["label"] for r in fit])
-    probe = fit_probe(features, label, classes)
-    print(f"detector {args.ckpt} {' '.join(args.overrides)}; anchor headings {degrees}; 0 curtains; cars with >= 3 "
-          f"points; probe fitted on {len(label)} cars of {args.fit_frames} frames of each of {args.fit_worlds}")
+    probe, plain = fit_probe(features, label, classes), fit_probe(features, label, classes, balanced=False)
+    print(f"detector {args.ckpt} {' '.join(args.overrides)}; anchor headings {degrees}; {args.curtains} "
+          f"{args.planner or 'DP'} curtains; cars with >= 3 points of the first look; probe fitted on {len(label)} cars of {args.fit_frames} frames of each of {args.fit_worlds}")
     print("recall (%): the share of a class's cars whose nearest anchor heading the reader picks")
-    header = f"{'world':<16}{'class':<10}{'cars':>6}{'head':>14}{'probe':>14}{'probe, 2-fold':>14}"
+    header = f"{'world':<16}{'class':<10}{'cars':>6}{'head':>14}{'probe':>14}{'probe, plain':>14}{'probe, 2-fold':>14}"
     lines = [header]
     fit_logits = torch.cat([r["logits"] for r in fit])
     lines += recall_table("fit worlds", label, {"head": fit_logits.argmax(1), "probe": probe(features),
-                                                 "2-fold": two_fold(features, label, classes)}, degrees)
+                                                 "plain": plain(features), "2-fold": two_fold(features, label, classes)},
+                          degrees)
     for world in args.worlds:
         rec = cells(world, args.frames)
         lines += recall_table(world, rec["label"], {"head": rec["logits"].argmax(1), "probe": probe(rec["features"]),
+                                                    "plain": plain(rec["features"]),
                                                     "2-fold": two_fold(rec["features"], rec["label"], classes)}, degrees)
     print("\n".join(lines))
 

@@ -35,6 +35,9 @@ def test_probe_separates_separable_classes_and_balances_a_rare_one():
     pred = fit_probe(x, label, 2)(x)
     recall = [(pred[label == c] == c).float().mean().item() for c in (0, 1)]
     assert abs(recall[0] - recall[1]) < 0.1 and min(recall) > 0.75  # Bayes-balanced recall here: Phi(1) = 0.84
+    plain = fit_probe(x, label, 2, balanced=False)(x)  # unweighted: the accuracy, bought with the rare class's recall
+    assert (plain == label).float().mean() > (pred == label).float().mean()
+    assert (plain[label == 1] == 1).float().mean() < recall[1] - 0.2
 
 
 def test_two_fold_predicts_each_car_from_the_other_half():
