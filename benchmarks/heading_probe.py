@@ -53,16 +53,16 @@ def nearest_heading(yaw: torch.Tensor, rotations: torch.Tensor) -> torch.Tensor:
 def car_cells(detector, loop, dataset, frames: int, curtains: int = 0, planner=None) -> dict[str, torch.Tensor]:
     """For every car in the detector's range with >= 3 points of the 0-curtain cloud (the first look) in the first
     ``frames`` frames: ``features`` (N, C) the RPN output at the BEV cell holding its centre, ``logits`` (N, R) the class
-    head's there, on the cloud after ``curtains`` curtains (``planner``'s; None: the loop's own), ``label`` (N,) its
-    nearest anchor heading's index, ``yaw`` (N,) ego radians. The cars are the first look's at any curtain count, so
-    counts compare on the same cars."""
+    head's there, on the cloud after ``curtains`` curtains (``planner``'s; None: the loop's own), and ``label`` (N,) its
+    nearest anchor heading's index. The cars are the first look's at any curtain count, so counts compare on the same
+    cars."""
     captured = {}
     hook = detector.rpn.register_forward_hook(lambda module, inputs, output: captured.__setitem__("rpn", output))
     x0, y0, _, x1, y1, _ = detector.point_cloud_range
     rotations = detector.anchors[:, 0, 0, 6]
     ny, nx = detector.anchors.shape[1:3]
     lo, hi = torch.tensor(detector.point_cloud_range[:3]), torch.tensor(detector.point_cloud_range[3:])
-    out = {k: [] for k in ("features", "logits", "label", "yaw")}
+    out = {k: [] for k in ("features", "logits", "label")}
     gen = torch.Generator().manual_seed(0)
     try:
         with torch.no_grad():
@@ -80,7 +80,6 @@ def car_cells(detector, loop, dataset, frames: int, curtains: int = 0, planner=N
                     out["features"].append(captured["rpn"][b, :, j, i].T)
                     out["logits"].append(logits[b, :, j, i].T)
                     out["label"].append(nearest_heading(cars[:, 6], rotations))
-                    out["yaw"].append(cars[:, 6])
     finally:
         hook.remove()
     return {k: torch.cat(v) for k, v in out.items()}
@@ -121,6 +120,8 @@ def two_fold(features: torch.Tensor, label: torch.Tensor, classes: int) -> torch
 
 
 def recall_table(name: str, label: torch.Tensor, readers: dict[str, torch.Tensor], rotations: list[int]) -> list[str]:
+    """One line per class (its cars and each reader's recall, %) and one over all cars (each reader's accuracy, %):
+    ``label`` (N,) class indices, ``readers`` name -> (N,) predicted classes, ``rotations`` the classes' degrees."""
     lines = []
     for c, deg in enumerate(rotations):
         mine = label == c
@@ -162,22 +163,23 @@ def main() -> None:
     rotations = fit[0]["rotations"]
     classes = len(rotations)
     degrees = [round(math.degrees(r)) for r in rotations.tolist()]
-    features, label = torch.cat([r["features"] for r in fit]), torch.cat([r["label"] for r in fit])
-    probe, plain = fit_probe(features, label, classes), fit_probe(features, label, classes, balanced=False)
+    fit = {k: torch.cat([r[k] for r in fit]) for k in ("features", "logits", "label")}
+    probe = fit_probe(fit["features"], fit["label"], classes)
+    plain = fit_probe(fit["features"], fit["label"], classes, balanced=False)
+
+    def readers(rec: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        return {"head": rec["logits"].argmax(1), "probe": probe(rec["features"]), "plain": plain(rec["features"]),
+                "2-fold": two_fold(rec["features"], rec["label"], classes)}
+
     print(f"detector {args.ckpt} {' '.join(args.overrides)}; anchor headings {degrees}; {args.curtains} "
-          f"{args.planner or 'DP'} curtains; cars with >= 3 points of the first look; probe fitted on {len(label)} cars of {args.fit_frames} frames of each of {args.fit_worlds}")
+          f"{args.planner or 'DP'} curtains; cars with >= 3 points of the first look; probe fitted on "
+          f"{len(fit['label'])} cars of {args.fit_frames} frames of each of {args.fit_worlds}")
     print("recall (%): the share of a class's cars whose nearest anchor heading the reader picks")
-    header = f"{'world':<16}{'class':<10}{'cars':>6}{'head':>14}{'probe':>14}{'probe, plain':>14}{'probe, 2-fold':>14}"
-    lines = [header]
-    fit_logits = torch.cat([r["logits"] for r in fit])
-    lines += recall_table("fit worlds", label, {"head": fit_logits.argmax(1), "probe": probe(features),
-                                                 "plain": plain(features), "2-fold": two_fold(features, label, classes)},
-                          degrees)
+    lines = [f"{'world':<16}{'class':<10}{'cars':>6}{'head':>14}{'probe':>14}{'probe, plain':>14}{'probe, 2-fold':>14}"]
+    lines += recall_table("fit worlds", fit["label"], readers(fit), degrees)
     for world in args.worlds:
         rec = cells(world, args.frames)
-        lines += recall_table(world, rec["label"], {"head": rec["logits"].argmax(1), "probe": probe(rec["features"]),
-                                                    "plain": plain(rec["features"]),
-                                                    "2-fold": two_fold(rec["features"], rec["label"], classes)}, degrees)
+        lines += recall_table(world, rec["label"], readers(rec), degrees)
     print("\n".join(lines))
 
 

@@ -59,3 +59,10 @@ for s in 0 1 2 3 4; do
   WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aug4h_long_ddp2_vkitti_s${s}_factor_parking.txt \
     model=second_cpu_headings
 done
+# §24: the RPN twice as wide (v5_aug64_long_ddp2_vkitti), the same two worlds
+for s in 0 1 2 3 4; do
+  run=results/streets/runs/v5_aug64_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
+  wide="model.rpn_filters=64 model.rpn_upsample_filters=64"
+  probe $run/checkpoints/last.ckpt $here/v5_aug64_long_ddp2_vkitti_s$s.txt $wide
+  WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aug64_long_ddp2_vkitti_s${s}_factor_parking.txt $wide
+done
