@@ -1,0 +1,10 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- augmentation=second
+- model.rpn_filters=64
+- model.rpn_upsample_filters=64
+- trainer=ddp_cpu
+- data.batch_size=1
+- trainer.max_steps=6000
+- seed=0
+- eval_curtains=3
