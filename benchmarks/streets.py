@@ -500,6 +500,11 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
             # crossing car's heading no better than the head does in total: it trades aligned cars for crossing ones
             # (results/streets/heading_probe). Does a wider RPN hold more of the heading? Its tests name the width too
             wide = ["model.rpn_filters=64", "model.rpn_upsample_filters=64"]
+            # Then (§24) one change against the augmented 6000-step family: a class head that scores each cell for a
+            # car apart from its heading (one objectness sigmoid and a softmax over the anchor headings), as the probe
+            # found the 64-filter model's per-anchor sigmoid at 90 degrees never winning where a plain linear reader of
+            # the same features picks half those cars' heading. Its tests name the head too
+            factored = ["model.class_head=heading"]
             # (family, augmentation, model (training and tests), seeds, extra tests, training steps)
             plans += [(family, seed, ["+experiment=synthetic_3curtains", r, *aug, *model],
                        tuple((prefix, experiment, [*extra, *model])
@@ -511,7 +516,8 @@ def planned_runs(presets: list[str]) -> list[tuple[str, str, list[str], str | No
                           ("v5_augfull_long_ddp2_vkitti", ["augmentation=second_full"], [], 5, parking, 6000),
                           ("v5_augany_long_ddp2_vkitti", anyturn, [], 5, parking, 6000),
                           ("v5_aug4h_long_ddp2_vkitti", ["augmentation=second"], four, 5, parking, 6000),
-                          ("v5_aug64_long_ddp2_vkitti", ["augmentation=second"], wide, 5, parking, 6000))
+                          ("v5_aug64_long_ddp2_vkitti", ["augmentation=second"], wide, 5, parking, 6000),
+                          ("v5_aughead_long_ddp2_vkitti", ["augmentation=second"], factored, 5, parking, 6000))
                       for seed in range(seeds)]
             for family, seed, trained, tests, *steps in plans:  # training steps: the one-process main job's twice
                 name = family + (f"_s{seed}" if seed else "")  # (3000) unless a plan names its own

@@ -30,6 +30,7 @@ matched_threshold: 0.6
 unmatched_threshold: 0.45
 matching: nearest_bev            # SECOND's; "rotated" (rotated BEV IoU) for anchors at other headings (model=second_cpu_headings)
 regress_min_points: 0           # SECOND: every positive anchor regresses its box; N > 0: only those on a GT car with >= N input points (results/streets.md)
+class_head: anchors              # SECOND: a sigmoid per anchor; "heading": one objectness per cell and a softmax over the anchor headings (results/streets.md §24)
 focal_alpha: 0.25
 focal_gamma: 2.0
 cls_weight: 1.0

@@ -66,8 +66,9 @@ class ActiveDetectorModule(L.LightningModule):
             losses["loss"] = losses["loss"] + losses["error"]
             self.log("train/error", losses["error"].detach(), batch_size=bs)
         self.log("train/loss", losses["loss"], prog_bar=True, batch_size=bs)
-        for key in ("cls", "loc", "dir"):
-            self.log(f"train/{key}", losses[key], batch_size=bs)
+        for key in ("cls", "loc", "dir", "heading"):  # "heading": class_head="heading" only
+            if key in losses:
+                self.log(f"train/{key}", losses[key], batch_size=bs)
         self.log("train/curtains", batch.num_curtains.float().mean(), batch_size=bs)
         self.log("train/points", batch.points.new_tensor(batch.points.shape[0] / bs), batch_size=bs)
         return losses["loss"]

@@ -228,14 +228,16 @@ def _recalibrate_batchnorm(model, points, batch_size):
     model.eval()
 
 
-def test_overfits_synthetic_scenes_and_detects_the_cars():
+@pytest.mark.parametrize("class_head", ["anchors", "heading"])
+def test_overfits_synthetic_scenes_and_detects_the_cars(class_head):
+    """Cars at any heading: with ``class_head="heading"`` the heading softmax must pick each car's anchor heading."""
     from lc_active.geometry.iou import bev_iou
 
     torch.manual_seed(0)
     scenes = [make_scene(i) for i in range(4)]
     pts = batch_points([p for p, _ in scenes])
     gts = [b for _, b in scenes]
-    m = tiny()
+    m = tiny(class_head=class_head)
     m.train()
     opt = torch.optim.Adam(m.parameters(), lr=3e-3)
     losses = []

@@ -57,6 +57,7 @@ def second_loss(
     loc_weight: float = 2.0,
     dir_weight: float = 0.2,
     regress: torch.Tensor | None = None,
+    cls_labels: torch.Tensor | None = None,
 ) -> dict[str, torch.Tensor]:
     """Total SECOND loss.
 
@@ -66,6 +67,8 @@ def second_loss(
         regress: (B, A) bool, the positives whose box residuals and direction are trained (``None``: all of them,
             SECOND). The others keep their classification target; every weight is still divided by the number of
             all positives, so a regressed anchor weighs what it weighs in SECOND.
+        cls_labels: (B, C) in {-1, 0, 1}, the targets of ``cls_logits`` (B, C) when they are not the anchors' (a class
+            head that scores cells, ``cell_targets``); its focal loss is then divided by the positive cells.
     Returns dict of scalars: ``loss`` = cls_weight * cls + loc_weight * loc + dir_weight * dir, and the
     unweighted ``cls``, ``loc``, ``dir`` terms (each already normalised by positives and batch size).
     """
@@ -77,7 +80,12 @@ def second_loss(
     if regress is not None:
         reg_w = reg_w * regress.to(reg_w.dtype)
 
-    cls = (sigmoid_focal_loss(cls_logits, pos, focal_alpha, focal_gamma) * cls_w).sum() / bsz
+    if cls_labels is not None:
+        cls_pos = (cls_labels == 1).to(cls_logits.dtype)
+        cls_w = (cls_labels >= 0).to(cls_logits.dtype) / cls_pos.sum(dim=1, keepdim=True).clamp_min(1.0)
+    else:
+        cls_pos = pos
+    cls = (sigmoid_focal_loss(cls_logits, cls_pos, focal_alpha, focal_gamma) * cls_w).sum() / bsz
     bp, bt = add_sin_difference(box_preds, reg_targets)
     loc = (smooth_l1(bp - bt, smooth_l1_sigma).sum(-1) * reg_w).sum() / bsz
     ce = F.cross_entropy(dir_logits.reshape(-1, dir_logits.shape[-1]), dir_targets.reshape(-1), reduction="none")

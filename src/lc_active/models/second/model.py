@@ -22,7 +22,7 @@ from .backbone import RPN, AnchorHead, ErrorHead
 from .losses import second_loss
 from .middle import SpMiddleFHD
 from .postprocess import decode_predictions
-from .targets import assign_targets, check_matching, regressed_positives
+from .targets import assign_targets, cell_targets, check_matching, regressed_positives
 from .voxelize import MeanVFE, Voxelizer
 
 __all__ = ["SECOND", "one_cpu_thread"]
@@ -64,6 +64,9 @@ class SECOND(nn.Module):
     ``dir_limit_offset = 0`` (bin 0 <-> [0, pi)). The spec lists SECOND's ``direction_limit_offset: 1``,
     which with this target decodes every box pi off (seen in our overfit run), so the default is 0.
 
+    ``class_head="heading"`` scores each BEV cell for a car apart from the car's heading (one objectness sigmoid, a
+    softmax over the anchor headings; :class:`.backbone.AnchorHead`); ``"anchors"`` is SECOND's sigmoid per anchor.
+
     ``error_head=True`` adds :class:`.backbone.ErrorHead` on the RPN's detached features (output ``error_logits``; its
     target and loss are :mod:`lc_active.error_map`'s, computed by the training module); without it the state dict and
     the outputs are the paper's model's.
@@ -92,6 +95,7 @@ class SECOND(nn.Module):
         unmatched_threshold: float = 0.45,
         matching: str = "nearest_bev",
         regress_min_points: int = 0,
+        class_head: str = "anchors",
         focal_alpha: float = 0.25,
         focal_gamma: float = 2.0,
         cls_weight: float = 1.0,
@@ -116,7 +120,7 @@ class SECOND(nn.Module):
         self.middle = SpMiddleFHD(self.voxelizer.grid_size, num_point_features, middle_channels)
         self.rpn = RPN(self.middle.out_channels, rpn_filters, rpn_layers, rpn_upsample_filters)
         self.num_anchors_per_loc = len(anchor_rotations)
-        self.head = AnchorHead(self.rpn.out_channels, self.num_anchors_per_loc, 7, num_dir_bins)
+        self.head = AnchorHead(self.rpn.out_channels, self.num_anchors_per_loc, 7, num_dir_bins, class_head=class_head)
         self.error_head = None
         if error_head:  # drawn from a forked generator: the detector's weights and later draws stay those without it
             with torch.random.fork_rng(devices=[]):
@@ -175,6 +179,10 @@ class SECOND(nn.Module):
         box residuals and direction are then trained only where its GT box (grown by ``targets.POINT_MARGIN_M``) holds at
         least that many input points (:func:`regressed_positives`).
 
+        With ``class_head="heading"`` the focal loss is on the cells' objectness (:func:`.targets.cell_targets`) and a
+        softmax cross-entropy on the heading of each positive cell (target: its positive anchor of highest IoU) is
+        added with ``cls_weight``, both divided by the sample's positive cells (detached term ``heading``).
+
         Returns scalars ``loss`` (differentiable) and detached ``cls``, ``loc``, ``dir``, plus ``num_pos`` and
         ``num_regressed``.
         """
@@ -187,12 +195,22 @@ class SECOND(nn.Module):
             if points is None:
                 raise ValueError("regress_min_points > 0 needs the input cloud: call loss(outputs, gt_boxes, points)")
             regress = regressed_positives(t["matched_gt"], gt_boxes, points, self.regress_min_points)
+        cells = None
+        if "heading_logits" in outputs:
+            cells, heading_targets = cell_targets(t["labels"], t["anchor_iou"], self.num_anchors_per_loc)
         out = second_loss(
-            outputs["cls_logits"].reshape(bsz, -1),
+            outputs["cls_logits" if cells is None else "objectness_logits"].reshape(bsz, -1),
             outputs["box_preds"].reshape(bsz, -1, 7),
             outputs["dir_logits"].reshape(bsz, -1, outputs["dir_logits"].shape[-1]),
-            t["labels"], t["reg_targets"], t["dir_targets"], **self.loss_cfg, regress=regress,
+            t["labels"], t["reg_targets"], t["dir_targets"], **self.loss_cfg, regress=regress, cls_labels=cells,
         )
+        if cells is not None:
+            positive = (cells == 1).to(outputs["heading_logits"].dtype)
+            ce = torch.nn.functional.cross_entropy(outputs["heading_logits"].reshape(bsz, self.num_anchors_per_loc, -1),
+                                                   heading_targets, reduction="none")  # (B, NY*NX)
+            heading = (ce * positive / positive.sum(1, keepdim=True).clamp_min(1.0)).sum() / bsz
+            out["loss"] = out["loss"] + self.loss_cfg["cls_weight"] * heading
+            out["heading"] = heading.detach()
         out["num_pos"] = (t["labels"] == 1).sum().detach()
         out["num_regressed"] = out["num_pos"] if regress is None else regress.sum().detach()
         return out

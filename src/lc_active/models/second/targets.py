@@ -24,7 +24,7 @@ from lc_active.geometry.iou import bev_iou
 from .box_coder import encode_boxes
 
 __all__ = ["MATCHINGS", "check_matching", "limit_period", "nearest_bev_aabb", "aligned_iou", "assign_targets", "direction_target",
-           "regressed_positives", "POINT_MARGIN_M"]
+           "regressed_positives", "cell_targets", "POINT_MARGIN_M"]
 
 MATCHINGS = ("nearest_bev", "rotated")
 
@@ -106,7 +106,8 @@ def assign_targets(
     Returns dict of
         ``labels`` (B, A) int64 in {-1, 0, 1}; ``reg_targets`` (B, A, 7) box-coder targets (zeros where not
         positive); ``dir_targets`` (B, A) int64 direction bin of the matched GT yaw; ``matched_gt`` (B, A)
-        int64 index into that sample's GT list (-1 where not positive).
+        int64 index into that sample's GT list (-1 where not positive); ``anchor_iou`` (B, A) each anchor's best
+        IoU with a GT box (-1 where the sample has none).
     """
     device, dtype = anchors.device, anchors.dtype
     bsz, a = len(gt_boxes), anchors.shape[0]
@@ -145,7 +146,24 @@ def assign_targets(
         "reg_targets": reg,
         "dir_targets": torch.where(pos, dirs, torch.zeros_like(dirs)),
         "matched_gt": torch.where(pos, anchor_gt, torch.full_like(anchor_gt, -1)),
+        "anchor_iou": anchor_best,
     }
+
+
+def cell_targets(labels: torch.Tensor, anchor_iou: torch.Tensor, num_rotations: int) -> tuple[torch.Tensor, torch.Tensor]:
+    """Targets of a class head that scores a cell apart from its heading (``class_head="heading"``).
+
+    Args: ``labels`` (B, A) and ``anchor_iou`` (B, A) from :func:`assign_targets`, anchors flattened in (R, NY, NX) order.
+    Returns ``cell_labels`` (B, NY*NX) int64: 1 where any of the cell's anchors is positive, 0 where all are negative,
+    -1 (ignored) otherwise; ``heading_targets`` (B, NY*NX) int64: the index of the cell's positive anchor of highest IoU
+    (0 where the cell is not positive).
+    """
+    bsz = labels.shape[0]
+    labels = labels.view(bsz, num_rotations, -1)
+    positive = labels == 1
+    cell = torch.where(positive.any(1), 1, torch.where((labels == 0).all(1), 0, -1))
+    heading = torch.where(positive, anchor_iou.view(bsz, num_rotations, -1), torch.full_like(anchor_iou.view(bsz, num_rotations, -1), -2.0))
+    return cell, torch.where(cell == 1, heading.argmax(1), torch.zeros_like(cell))
 
 
 def regressed_positives(matched_gt: torch.Tensor, gt_boxes: Sequence[torch.Tensor], points: torch.Tensor,
