@@ -17,3 +17,7 @@ probe v5_augfull_long_ddp2_vkitti_s3 v5_augfull_long_s3_oracle1 --curtains 1 --p
 for s in 0 1 2 3 4; do
   probe v5_aug64_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s) v5_aug64_long_s$s model.rpn_filters=64 model.rpn_upsample_filters=64
 done
+# §24: the class head that scores a cell apart from its heading (model.class_head=heading)
+for s in 0 1 2 3 4; do
+  probe v5_aughead_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s) v5_aughead_long_s$s model.class_head=heading
+done

@@ -66,3 +66,10 @@ for s in 0 1 2 3 4; do
   probe $run/checkpoints/last.ckpt $here/v5_aug64_long_ddp2_vkitti_s$s.txt $wide
   WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aug64_long_ddp2_vkitti_s${s}_factor_parking.txt $wide
 done
+# §24: the class head that scores a cell apart from its heading (v5_aughead_long_ddp2_vkitti), the same two worlds
+for s in 0 1 2 3 4; do
+  run=results/streets/runs/v5_aughead_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
+  probe $run/checkpoints/last.ckpt $here/v5_aughead_long_ddp2_vkitti_s$s.txt model.class_head=heading
+  WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aughead_long_ddp2_vkitti_s${s}_factor_parking.txt \
+    model.class_head=heading
+done
