@@ -65,7 +65,8 @@ def read_record(path: str | Path) -> dict[str, Any] | None:
     return torch.load(resolve_checkpoint(path), map_location="cpu", weights_only=False).get("lc_active")
 
 
-ADDED_SETTINGS = {"model.matching": "nearest_bev", "model.regress_min_points": 0, "model.error_head": False}
+ADDED_SETTINGS = {"model.matching": "nearest_bev", "model.regress_min_points": 0, "model.error_head": False,
+                  "model.class_head": "anchors"}
 """Settings added after models were recorded, with the value every earlier model was trained with: a record that
 lacks one of them is read as having that value."""
 
