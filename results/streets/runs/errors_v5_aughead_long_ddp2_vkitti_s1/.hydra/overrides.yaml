@@ -1,0 +1,7 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=/work/main/results/streets/runs/v5_aughead_long_ddp2_vkitti_s1/checkpoints/last.ckpt
+- planner=oracle_errors
+- model.class_head=heading

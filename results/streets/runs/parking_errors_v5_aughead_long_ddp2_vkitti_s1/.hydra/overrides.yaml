@@ -1,0 +1,9 @@
+- +experiment=synthetic_unseen_factors
+- relief=vkitti
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=/work/main/results/streets/runs/v5_aughead_long_ddp2_vkitti_s1/checkpoints/last.ckpt
+- data.test_dataset.worlds=[factor_parking]
+- eval_curtains=1
+- planner=oracle_errors
+- model.class_head=heading

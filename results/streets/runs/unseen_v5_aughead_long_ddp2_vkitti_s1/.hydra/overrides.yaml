@@ -1,0 +1,6 @@
+- +experiment=synthetic_unseen_world
+- relief=vkitti
+- eval_curtains=3
+- callbacks=default
+- ckpt_path=/work/main/results/streets/runs/v5_aughead_long_ddp2_vkitti_s1/checkpoints/last.ckpt
+- model.class_head=heading

@@ -1,0 +1,9 @@
+- +experiment=synthetic_3curtains
+- relief=vkitti
+- augmentation=second
+- model.class_head=heading
+- trainer=ddp_cpu
+- data.batch_size=1
+- trainer.max_steps=6000
+- seed=1
+- eval_curtains=3
