@@ -82,7 +82,6 @@ class AnchorHead(nn.Module):
         if class_head not in CLASS_HEADS:
             raise ValueError(f"unknown class_head {class_head!r}; expected one of {CLASS_HEADS}")
         self.r, self.code, self.nbins = num_anchors_per_loc, box_code_size, num_dir_bins
-        self.class_head = class_head
         self.conv_cls = nn.Conv2d(in_channels, self.r if class_head == "anchors" else 1, 1)
         self.conv_box = nn.Conv2d(in_channels, self.r * box_code_size, 1)
         self.conv_dir = nn.Conv2d(in_channels, self.r * num_dir_bins, 1)

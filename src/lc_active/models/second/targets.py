@@ -162,8 +162,8 @@ def cell_targets(labels: torch.Tensor, anchor_iou: torch.Tensor, num_rotations: 
     labels = labels.view(bsz, num_rotations, -1)
     positive = labels == 1
     cell = torch.where(positive.any(1), 1, torch.where((labels == 0).all(1), 0, -1))
-    heading = torch.where(positive, anchor_iou.view(bsz, num_rotations, -1), torch.full_like(anchor_iou.view(bsz, num_rotations, -1), -2.0))
-    return cell, torch.where(cell == 1, heading.argmax(1), torch.zeros_like(cell))
+    iou = anchor_iou.view(bsz, num_rotations, -1).masked_fill(~positive, -2.0)
+    return cell, torch.where(cell == 1, iou.argmax(1), torch.zeros_like(cell))
 
 
 def regressed_positives(matched_gt: torch.Tensor, gt_boxes: Sequence[torch.Tensor], points: torch.Tensor,
