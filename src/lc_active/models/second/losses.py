@@ -58,6 +58,8 @@ def second_loss(
     dir_weight: float = 0.2,
     regress: torch.Tensor | None = None,
     cls_labels: torch.Tensor | None = None,
+    heading_logits: torch.Tensor | None = None,
+    heading_targets: torch.Tensor | None = None,
 ) -> dict[str, torch.Tensor]:
     """Total SECOND loss.
 
@@ -69,26 +71,30 @@ def second_loss(
             all positives, so a regressed anchor weighs what it weighs in SECOND.
         cls_labels: (B, C) in {-1, 0, 1}, the targets of ``cls_logits`` (B, C) when they are not the anchors' (a class
             head that scores cells, ``cell_targets``); its focal loss is then divided by the positive cells.
-    Returns dict of scalars: ``loss`` = cls_weight * cls + loc_weight * loc + dir_weight * dir, and the
-    unweighted ``cls``, ``loc``, ``dir`` terms (each already normalised by positives and batch size).
+        heading_logits (B, R, C) and heading_targets (B, C) int64, with ``cls_labels``: a softmax cross-entropy on the
+            heading of each positive cell, weighted and normalised as the focal loss's positives (term ``heading``).
+    Returns dict of scalars: ``loss`` = cls_weight * (cls + heading) + loc_weight * loc + dir_weight * dir, and the
+    unweighted ``cls``, ``loc``, ``dir`` (and ``heading``) terms (each already normalised by positives and batch size).
     """
     bsz = cls_logits.shape[0]
     pos = (labels == 1).to(cls_logits.dtype)
-    cared = (labels >= 0).to(cls_logits.dtype)
-    norm = pos.sum(dim=1, keepdim=True).clamp_min(1.0)  # (B, 1)
-    cls_w, reg_w = cared / norm, pos / norm
+    reg_w = pos / pos.sum(dim=1, keepdim=True).clamp_min(1.0)
     if regress is not None:
         reg_w = reg_w * regress.to(reg_w.dtype)
+    cls_labels = labels if cls_labels is None else cls_labels
+    cls_pos = (cls_labels == 1).to(cls_logits.dtype)
+    cls_norm = cls_pos.sum(dim=1, keepdim=True).clamp_min(1.0)  # (B, 1)
+    cls_w = (cls_labels >= 0).to(cls_logits.dtype) / cls_norm
 
-    if cls_labels is not None:
-        cls_pos = (cls_labels == 1).to(cls_logits.dtype)
-        cls_w = (cls_labels >= 0).to(cls_logits.dtype) / cls_pos.sum(dim=1, keepdim=True).clamp_min(1.0)
-    else:
-        cls_pos = pos
     cls = (sigmoid_focal_loss(cls_logits, cls_pos, focal_alpha, focal_gamma) * cls_w).sum() / bsz
     bp, bt = add_sin_difference(box_preds, reg_targets)
     loc = (smooth_l1(bp - bt, smooth_l1_sigma).sum(-1) * reg_w).sum() / bsz
     ce = F.cross_entropy(dir_logits.reshape(-1, dir_logits.shape[-1]), dir_targets.reshape(-1), reduction="none")
     dirl = (ce.view_as(reg_w) * reg_w).sum() / bsz
     total = cls_weight * cls + loc_weight * loc + dir_weight * dirl
-    return {"loss": total, "cls": cls.detach(), "loc": loc.detach(), "dir": dirl.detach()}
+    out = {"cls": cls.detach(), "loc": loc.detach(), "dir": dirl.detach()}
+    if heading_logits is not None:
+        heading = (F.cross_entropy(heading_logits, heading_targets, reduction="none") * cls_pos / cls_norm).sum() / bsz
+        total = total + cls_weight * heading
+        out["heading"] = heading.detach()
+    return {"loss": total, **out}

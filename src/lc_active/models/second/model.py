@@ -181,7 +181,8 @@ class SECOND(nn.Module):
 
         With ``class_head="heading"`` the focal loss is on the cells' objectness (:func:`.targets.cell_targets`) and a
         softmax cross-entropy on the heading of each positive cell (target: its positive anchor of highest IoU) is
-        added with ``cls_weight``, both divided by the sample's positive cells (detached term ``heading``).
+        added with ``cls_weight``, both divided by the sample's positive cells (detached term ``heading``;
+        :func:`.losses.second_loss`).
 
         Returns scalars ``loss`` (differentiable) and detached ``cls``, ``loc``, ``dir``, plus ``num_pos`` and
         ``num_regressed``.
@@ -195,22 +196,17 @@ class SECOND(nn.Module):
             if points is None:
                 raise ValueError("regress_min_points > 0 needs the input cloud: call loss(outputs, gt_boxes, points)")
             regress = regressed_positives(t["matched_gt"], gt_boxes, points, self.regress_min_points)
-        cells = None
-        if "heading_logits" in outputs:
-            cells, heading_targets = cell_targets(t["labels"], t["anchor_iou"], self.num_anchors_per_loc)
+        cells = {}
+        if "heading_logits" in outputs:  # class_head="heading": the class head scores cells
+            cell_labels, heading_targets = cell_targets(t["labels"], t["anchor_iou"], self.num_anchors_per_loc)
+            cells = dict(cls_labels=cell_labels, heading_targets=heading_targets,
+                         heading_logits=outputs["heading_logits"].reshape(bsz, self.num_anchors_per_loc, -1))
         out = second_loss(
-            outputs["cls_logits" if cells is None else "objectness_logits"].reshape(bsz, -1),
+            outputs["objectness_logits" if cells else "cls_logits"].reshape(bsz, -1),
             outputs["box_preds"].reshape(bsz, -1, 7),
             outputs["dir_logits"].reshape(bsz, -1, outputs["dir_logits"].shape[-1]),
-            t["labels"], t["reg_targets"], t["dir_targets"], **self.loss_cfg, regress=regress, cls_labels=cells,
+            t["labels"], t["reg_targets"], t["dir_targets"], **self.loss_cfg, regress=regress, **cells,
         )
-        if cells is not None:
-            positive = (cells == 1).to(outputs["heading_logits"].dtype)
-            ce = torch.nn.functional.cross_entropy(outputs["heading_logits"].reshape(bsz, self.num_anchors_per_loc, -1),
-                                                   heading_targets, reduction="none")  # (B, NY*NX)
-            heading = (ce * positive / positive.sum(1, keepdim=True).clamp_min(1.0)).sum() / bsz
-            out["loss"] = out["loss"] + self.loss_cfg["cls_weight"] * heading
-            out["heading"] = heading.detach()
         out["num_pos"] = (t["labels"] == 1).sum().detach()
         out["num_regressed"] = out["num_pos"] if regress is None else regress.sum().detach()
         return out
