@@ -31,7 +31,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import add_trained_loop_arguments, aligned, compose_config, trained_loop  # noqa: E402
+from common import add_trained_loop_arguments, aligned, compose_config, seen_cars, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
 from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
@@ -69,7 +69,6 @@ def collect(detector, loop, dataset, frames: int, curtains: int, planner=None) -
     out = {k: [] for k in ("pred", "target", "points", "car_yaw", "anchor_yaw")}
     matches, scores = [], []
     anchors = detector.anchors.reshape(-1, 7)
-    lo, hi = torch.tensor(detector.point_cloud_range[:3]), torch.tensor(detector.point_cloud_range[3:])
     gen = torch.Generator().manual_seed(0)
     with torch.no_grad():
         for start in range(0, frames, 4):
@@ -81,8 +80,7 @@ def collect(detector, loop, dataset, frames: int, curtains: int, planner=None) -
             outputs = detector(cloud, len(scenes))
             probs = torch.sigmoid(outputs["cls_logits"]).reshape(len(scenes), -1)
             for b, boxes in enumerate(cars):
-                boxes = boxes[((boxes[:, :3] >= lo) & (boxes[:, :3] <= hi)).all(1)]
-                boxes = boxes[points_in_boxes(cloud[cloud[:, 0] == b, 1:4], boxes, 0.1).sum(0) >= 3]
+                boxes = seen_cars(boxes, cloud[cloud[:, 0] == b, 1:4], detector.point_cloud_range)
                 scores += list(zip(boxes[:, 6].tolist(), *(v.tolist() for v in footprint_scores(boxes, anchors, probs[b]))))
                 found = last.detections[b]["boxes"].to(boxes.dtype)
                 if len(boxes) and len(found):

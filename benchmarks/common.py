@@ -47,6 +47,18 @@ def aligned(yaw, deg: float = ALIGNED_DEG):
     return yaw.sin().abs() < math.sin(math.radians(deg))
 
 
+def seen_cars(boxes, points, point_cloud_range, min_points: int = 3, margin_m: float = 0.1):
+    """The (M', 7) of the ego ``boxes`` (M, 7) whose centre lies in the detector's ``point_cloud_range`` (6 floats) and
+    that hold at least ``min_points`` of the (P, 3) ego ``points``, each box grown by ``margin_m`` (m) on every side."""
+    import torch
+
+    from lc_active.geometry.boxes import points_in_boxes
+
+    lo, hi = torch.tensor(point_cloud_range[:3]), torch.tensor(point_cloud_range[3:])
+    boxes = boxes[((boxes[:, :3] >= lo) & (boxes[:, :3] <= hi)).all(1)]
+    return boxes[points_in_boxes(points, boxes, margin_m).sum(0) >= min_points]
+
+
 def add_trained_loop_arguments(parser: argparse.ArgumentParser, frames: int) -> None:
     """The arguments of a script that runs a checkpoint's loop (:func:`trained_loop`) on the first test frames:
     ``--ckpt``, ``--experiment``, ``--frames`` (default ``frames``) and the Hydra overrides."""

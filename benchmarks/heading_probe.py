@@ -37,10 +37,9 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import compose_config, trained_loop  # noqa: E402
+from common import add_trained_loop_arguments, compose_config, seen_cars, trained_loop  # noqa: E402
 
 from lc_active.data.scene import collate_scenes  # noqa: E402
-from lc_active.geometry.boxes import points_in_boxes  # noqa: E402
 from lc_active.models.second.targets import limit_period  # noqa: E402
 from lc_active.planning.factory import make_planner  # noqa: E402
 
@@ -61,7 +60,6 @@ def car_cells(detector, loop, dataset, frames: int, curtains: int = 0, planner=N
     x0, y0, _, x1, y1, _ = detector.point_cloud_range
     rotations = detector.anchors[:, 0, 0, 6]
     ny, nx = detector.anchors.shape[1:3]
-    lo, hi = torch.tensor(detector.point_cloud_range[:3]), torch.tensor(detector.point_cloud_range[3:])
     out = {k: [] for k in ("features", "logits", "label")}
     gen = torch.Generator().manual_seed(0)
     try:
@@ -73,8 +71,7 @@ def car_cells(detector, loop, dataset, frames: int, curtains: int = 0, planner=N
                 logits = detector(cloud, len(scenes))["cls_logits"]  # (B, R, NY, NX)
                 for b in range(len(scenes)):
                     cars = scenes.boxes[b][torch.tensor([n == "Car" for n in scenes.names[b]], dtype=torch.bool)]
-                    cars = cars[((cars[:, :3] >= lo) & (cars[:, :3] <= hi)).all(1)]
-                    cars = cars[points_in_boxes(first[first[:, 0] == b, 1:4], cars, 0.1).sum(0) >= 3]
+                    cars = seen_cars(cars, first[first[:, 0] == b, 1:4], detector.point_cloud_range)
                     i = ((cars[:, 0] - x0) / (x1 - x0) * nx).long().clamp(0, nx - 1)
                     j = ((cars[:, 1] - y0) / (y1 - y0) * ny).long().clamp(0, ny - 1)
                     out["features"].append(captured["rpn"][b, :, j, i].T)
@@ -135,15 +132,13 @@ def recall_table(name: str, label: torch.Tensor, readers: dict[str, torch.Tensor
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--ckpt", required=True, help="a checkpoint file or a shipped model's name")
-    parser.add_argument("--experiment", default="synthetic_unseen_factors")
+    add_trained_loop_arguments(parser, frames=100)  # --frames: of each evaluated world
+    parser.set_defaults(experiment="synthetic_unseen_factors")
     parser.add_argument("--fit-worlds", nargs="+", default=["avenue", "oldtown", "suburb", "arterial"])
     parser.add_argument("--fit-frames", type=int, default=60, help="frames of each fit world")
     parser.add_argument("--worlds", nargs="+", default=["test", "factor_parking"], help="worlds the probe is read on")
-    parser.add_argument("--frames", type=int, default=100, help="frames of each evaluated world")
     parser.add_argument("--curtains", type=int, default=0, help="curtains before the features are read (all worlds)")
     parser.add_argument("--planner", default=None, help="the curtains' planner config (default: the experiment's, DP)")
-    parser.add_argument("overrides", nargs="*", help="Hydra overrides of the experiment's configuration")
     args = parser.parse_args()
     if args.fit_frames < 1 or args.frames < 1 or args.curtains < 0:
         parser.error("--fit-frames and --frames must be >= 1, --curtains >= 0")
