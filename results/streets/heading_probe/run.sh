@@ -13,11 +13,10 @@ probe v5_augfull_long_ddp2_vkitti_s3 v5_augfull_long_s3
 probe v5_aug4h_long_ddp2_vkitti v5_aug4h_long_s0 model=second_cpu_headings
 # the same cars with one ground-truth curtain (planner=oracle) before the features are read: more points on them
 probe v5_augfull_long_ddp2_vkitti_s3 v5_augfull_long_s3_oracle1 --curtains 1 --planner oracle
-# §24: the RPN twice as wide (model.rpn_filters=64), seeds as they finish
-for s in 0 1 2 3 4; do
-  probe v5_aug64_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s) v5_aug64_long_s$s model.rpn_filters=64 model.rpn_upsample_filters=64
-done
-# §24: the class head that scores a cell apart from its heading (model.class_head=heading)
-for s in 0 1 2 3 4; do
-  probe v5_aughead_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s) v5_aughead_long_s$s model.class_head=heading
+# §24: the RPN twice as wide, and the class head that scores a cell apart from its heading, seeds as they finish
+for family in "v5_aug64_long model.rpn_filters=64 model.rpn_upsample_filters=64" "v5_aughead_long model.class_head=heading"; do
+  set -- $family; name=$1; shift
+  for s in 0 1 2 3 4; do
+    probe ${name}_ddp2_vkitti$([ $s = 0 ] || echo _s$s) ${name}_s$s "$@"
+  done
 done

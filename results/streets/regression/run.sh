@@ -52,24 +52,16 @@ for family in v5_ddp2_vkitti v5_aug_long_ddp2_vkitti v5_augfull_long_ddp2_vkitti
     WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/${family}_s${s}_factor_parking.txt
   done
 done
-# §23: anchors at four headings with the global augmentation (v5_aug4h_long_ddp2_vkitti), the same two worlds
-for s in 0 1 2 3 4; do
-  run=results/streets/runs/v5_aug4h_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
-  probe $run/checkpoints/last.ckpt $here/v5_aug4h_long_ddp2_vkitti_s$s.txt model=second_cpu_headings
-  WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aug4h_long_ddp2_vkitti_s${s}_factor_parking.txt \
-    model=second_cpu_headings
-done
-# §24: the RPN twice as wide (v5_aug64_long_ddp2_vkitti), the same two worlds
-for s in 0 1 2 3 4; do
-  run=results/streets/runs/v5_aug64_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
-  wide="model.rpn_filters=64 model.rpn_upsample_filters=64"
-  probe $run/checkpoints/last.ckpt $here/v5_aug64_long_ddp2_vkitti_s$s.txt $wide
-  WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aug64_long_ddp2_vkitti_s${s}_factor_parking.txt $wide
-done
-# §24: the class head that scores a cell apart from its heading (v5_aughead_long_ddp2_vkitti), the same two worlds
-for s in 0 1 2 3 4; do
-  run=results/streets/runs/v5_aughead_long_ddp2_vkitti$([ $s = 0 ] || echo _s$s)
-  probe $run/checkpoints/last.ckpt $here/v5_aughead_long_ddp2_vkitti_s$s.txt model.class_head=heading
-  WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/v5_aughead_long_ddp2_vkitti_s${s}_factor_parking.txt \
-    model.class_head=heading
+# §23–24, each family with the overrides its tests name: anchors at four headings with the global augmentation
+# (v5_aug4h_long_ddp2_vkitti), the RPN twice as wide (v5_aug64_...), the class head that scores a cell apart from its
+# heading (v5_aughead_...); the same two worlds
+for family in "v5_aug4h_long_ddp2_vkitti model=second_cpu_headings" \
+              "v5_aug64_long_ddp2_vkitti model.rpn_filters=64 model.rpn_upsample_filters=64" \
+              "v5_aughead_long_ddp2_vkitti model.class_head=heading"; do
+  set -- $family; name=$1; shift
+  for s in 0 1 2 3 4; do
+    run=results/streets/runs/$name$([ $s = 0 ] || echo _s$s)
+    probe $run/checkpoints/last.ckpt $here/${name}_s$s.txt "$@"
+    WORLD=factor_parking probe $run/checkpoints/last.ckpt $here/${name}_s${s}_factor_parking.txt "$@"
+  done
 done
